@@ -68,6 +68,13 @@ How the time loop keeps this cheap (issue 4; design §8):
   motion), with the same polygons and fans as before, and their corner terms replaced by the
   clipped integral (:func:`_hull_core`). Vertices above the highest tabulated elevation are
   dry without a look-up; the z′ bracket is a table look-up. Same results to round-off.
+  The pressure loop's time is the latency of its chain of dependent loads (position → row →
+  η → ζ → level bracket → head), so the chain is kept short: the vertices' positions along s
+  come in table rows (x = s/ds, :func:`_place_zs`, one multiplication folded into the
+  vectorised placement), the row bracket needs no clamping when the table holds every
+  vertex's rows (always, unless a yaw beyond the table's ±20° allowance cuts it short), and
+  each level bin carries its bracket's interpolation coefficients (:func:`level_affine`):
+  ~5 % less time per stage on the DTMB 5415, the same results to round-off.
   With the vertices sorted by height and the faces by their lowest vertex (:func:`hull_order`),
   only the faces between the last wet and the first dry vertex index can be cut, so the cut
   scan looks at a narrow band of faces (:func:`face_span`) and the weighted sum stops after
@@ -331,6 +338,18 @@ def level_bins(z_levels: np.ndarray, lbin: np.ndarray, inv_dz: np.ndarray) -> fl
 
 
 @nb.njit(cache=True)
+def level_affine(z_levels: np.ndarray, lbin: np.ndarray, inv_dz: np.ndarray) -> np.ndarray:
+    """Per bin of :func:`level_bins`, (a, b) with the bracket's level fraction
+    f = (z_l − ζ)/(z_l − z_l+1) = a − b ζ, l = lbin[bin]: array (n_bins, 2)."""
+    lab = np.empty((lbin.shape[0], 2))
+    for b in range(lbin.shape[0]):
+        l = lbin[b]
+        lab[b, 0] = z_levels[l] * inv_dz[l]
+        lab[b, 1] = inv_dz[l]
+    return lab
+
+
+@nb.njit(cache=True)
 def _aligned(z_levels: np.ndarray, inv_bin: float) -> bool:
     """All levels on the bins of :func:`level_bins` (then each bin lies in one bracket)."""
     for l in range(z_levels.shape[0]):
@@ -390,12 +409,13 @@ _MAX_SHIFT = 8
 
 @nb.njit(cache=True)
 def _update_table(
-    t: float, ramp: float, smin: float, smax: float, zmin: float, ds: float,
+    t: float, ramp: float, xmin: float, xmax: float, zmin: float, ds: float,
     omega: np.ndarray, k: np.ndarray, phase: np.ndarray, depth_amp_t: np.ndarray,
     z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float, tw: tuple,
 ) -> int:
-    """Return the slot of the cached wave table at time t covering [smin, smax] (m along s)
-    with the z′ columns reachable from a hull whose lowest point is at z = ``zmin``.
+    """Return the slot of the cached wave table at time t covering the grid rows ⌊xmin⌋ …
+    ⌊xmax⌋ + 1 (positions along s in rows, x = s/ds: :func:`_place_zs`) with the z′ columns
+    reachable from a hull whose lowest point is at z = ``zmin``.
 
     Slot q: tables[q] (n_s, n_lc), row r ↔ s = (imeta[q, 0] + r)·ds; imeta[q] = (first row
     index, rows, columns built, phasor chain length); tmeta[q] = (t, max η, min η over the
@@ -409,9 +429,8 @@ def _update_table(
     tables, tmeta, imeta, cos_work, cvec, svec, dc, dsn, sph, eph, tstep, tpar = tw
     n_s = tables.shape[1]
     n_lc = tables.shape[2]
-    inv_ds = 1.0 / ds
-    a = int(math.floor(smin * inv_ds))
-    b = int(math.floor(smax * inv_ds)) + 1
+    a = int(math.floor(xmin))
+    b = int(math.floor(xmax)) + 1
     if b - a + 1 > n_s:
         b = a + n_s - 1
     slot = -1
@@ -517,7 +536,13 @@ def time_phasor(omega: np.ndarray, half_dt: float, tw: tuple) -> None:
 @nb.njit(cache=True, inline="always")
 def _interp(tab: np.ndarray, s0: float, inv_ds: float, n: int, s: float, col: int) -> float:
     """Linear interpolation of column ``col`` of the first ``n`` rows (row j at s0 + j ds)."""
-    x = (s - s0) * inv_ds
+    return _interp_rows(tab, n, (s - s0) * inv_ds, col)
+
+
+@nb.njit(cache=True, inline="always")
+def _interp_rows(tab: np.ndarray, n: int, x: float, col: int) -> float:
+    """Linear interpolation of column ``col`` of the first ``n`` rows at x rows from row 0,
+    clamped to the end rows."""
     if x <= 0.0:
         return tab[0, col]
     if x >= n - 1:
@@ -558,28 +583,29 @@ def place_vertices(
 @nb.njit(cache=True, fastmath=True)
 def _place_zs(
     verts_b: np.ndarray, pos: np.ndarray, rot: np.ndarray, cos_b: float, sin_b: float,
-    zabs: np.ndarray, sv: np.ndarray,
+    inv_ds: float, zabs: np.ndarray, xv: np.ndarray,
 ) -> tuple[float, float, float]:
-    """Earth z and position s along the wave direction of every body vertex (relative to G);
-    returns (min s, max s, min z)."""
+    """Earth z of every body vertex (relative to G) and its position along the wave direction
+    in rows of the earth-fixed table grid, x = s/ds (s = x cos β + y sin β, ds = 1/inv_ds);
+    returns (min x, max x, min z), G's included."""
     r0, r1, r2 = rot[2, 0], rot[2, 1], rot[2, 2]
-    q0 = cos_b * rot[0, 0] + sin_b * rot[1, 0]
-    q1 = cos_b * rot[0, 1] + sin_b * rot[1, 1]
-    q2 = cos_b * rot[0, 2] + sin_b * rot[1, 2]
-    sg = pos[0] * cos_b + pos[1] * sin_b
+    q0 = (cos_b * rot[0, 0] + sin_b * rot[1, 0]) * inv_ds
+    q1 = (cos_b * rot[0, 1] + sin_b * rot[1, 1]) * inv_ds
+    q2 = (cos_b * rot[0, 2] + sin_b * rot[1, 2]) * inv_ds
+    xg = (pos[0] * cos_b + pos[1] * sin_b) * inv_ds
     zg = pos[2]
-    smin = smax = sg
+    xmin = xmax = xg
     zmin = zg
     for v in range(verts_b.shape[0]):
         bx, by, bz = verts_b[v, 0], verts_b[v, 1], verts_b[v, 2]
         z = r0 * bx + r1 * by + r2 * bz + zg
-        s = q0 * bx + q1 * by + q2 * bz + sg
+        x = q0 * bx + q1 * by + q2 * bz + xg
         zabs[v] = z
-        sv[v] = s
-        smin = s if s < smin else smin
-        smax = s if s > smax else smax
+        xv[v] = x
+        xmin = x if x < xmin else xmin
+        xmax = x if x > xmax else xmax
         zmin = z if z < zmin else zmin
-    return smin, smax, zmin
+    return xmin, xmax, zmin
 
 
 _THIRD = 1.0 / 3.0
@@ -694,58 +720,68 @@ def _first_at_least(a: np.ndarray, x: int) -> int:
 @nb.njit(cache=True)
 def _hull_core(
     verts: np.ndarray, faces: np.ndarray, span: np.ndarray, wf: np.ndarray, wvt: np.ndarray,
-    zabs: np.ndarray, sv: np.ndarray,
-    tab: np.ndarray, s0: float, inv_ds: float, n_rows: int, eta_max: float,
+    zabs: np.ndarray, xv: np.ndarray, j0: float, exact: bool,
+    tab: np.ndarray, n_rows: int, eta_max: float,
     z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float, aligned: bool, inv_dz: np.ndarray,
-    rg: float, zeta: np.ndarray, pres: np.ndarray, poly: np.ndarray, ppoly: np.ndarray,
-    out: np.ndarray,
+    lab: np.ndarray, rg: float, zeta: np.ndarray, pres: np.ndarray, poly: np.ndarray,
+    ppoly: np.ndarray, out: np.ndarray,
 ) -> None:
     """Hydrostatic + Froude–Krylov force and moment about G in the frame of ``verts``.
 
     verts (n_v, 3) vertices relative to G in any frame, faces (n_f, 3) uint32 with their
     :func:`face_span` span (4, n_f) and :func:`face_weights` wf (n_f, 12), wvt (6, n_v) their
     :func:`hull_weights` in that frame;
-    zabs, sv (n_v,) earth z and position along s of each vertex; tab (C-contiguous) rows
-    j < n_rows at s0 + j ds with max η ≤ eta_max. zeta, pres (n_v,), poly (4, 3), ppoly (4,)
-    scratch; out (6,) ← [F, M] in the frame of ``verts``.
+    zabs, xv (n_v,) earth z and position along s of each vertex in table rows: row r of tab
+    (C-contiguous, r < n_rows, max η ≤ eta_max) is at x = j0 + r. ``exact``: j0 is an integer
+    and every vertex's bracket ⌊x⌋ − j0, ⌊x⌋ − j0 + 1 is a row of the table (then the look-up
+    takes it as it is); otherwise it is clamped to the table as :func:`_interp` does.
+    zeta, pres (n_v,), poly (4, 3), ppoly (4,) scratch; out (6,) ← [F, M] in the frame of ``verts``.
 
     ζ = z − η(s) at each vertex (dry above eta_max: ζ is evaluated only if a cut triangle
     needs it); p = ρ g (η_d(s, ζ) − z) below the surface. All fully wetted triangles sum to
     Σ p_v W_v; each triangle the surface cuts (a vertex with ζ < 0 and one with ζ > 0) has its
     corner terms replaced by the integral over its clipped polygon (:func:`_hull_cut`).
     """
-    wet_hi, dry_lo = _hull_pressure(zabs, sv, tab, s0, inv_ds, n_rows, eta_max, z_levels, lbin,
-                                    inv_bin, aligned, inv_dz, rg, zeta, pres)
+    wet_hi, dry_lo = _hull_pressure(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin,
+                                    inv_bin, aligned, inv_dz, lab, rg, zeta, pres)
     _hull_sum(pres, wvt, wet_hi + 1, out)
-    _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, sv, tab, s0, inv_ds, n_rows, zeta,
+    _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows, zeta,
               pres, poly, ppoly, out)
 
 
 @nb.njit(cache=True)
 def _hull_pressure(
-    zabs: np.ndarray, sv: np.ndarray, tab: np.ndarray, s0: float, inv_ds: float, n_rows: int,
+    zabs: np.ndarray, xv: np.ndarray, j0: float, exact: bool, tab: np.ndarray, n_rows: int,
     eta_max: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float, aligned: bool,
-    inv_dz: np.ndarray, rg: float, zeta: np.ndarray, pres: np.ndarray,
+    inv_dz: np.ndarray, lab: np.ndarray, rg: float, zeta: np.ndarray, pres: np.ndarray,
 ) -> tuple[int, int]:
     """ζ (zeta, +inf where dry above eta_max) and pressure (pres, 0 where ζ ≥ 0) per vertex;
     returns the largest index of a vertex with ζ < 0 (−1 if none) and the smallest of one with
     ζ > 0 (n_v if none), the bounds of the cut scan (:func:`_hull_cut`).
 
-    ``aligned``: :func:`_aligned` of the levels (then the bin gives the bracket directly); the
-    loop is compiled once for each value (fewer live registers in the loop). At least two
-    levels.
+    ``aligned``: :func:`_aligned` of the levels (then the bin gives the bracket directly);
+    ``exact``: the row brackets lie in the table (:func:`_hull_core`).
+    The loop is compiled once for each pair of values (fewer live registers and instructions
+    in the loop). At least two levels.
     """
+    if exact:
+        if aligned:
+            return _pressure_loop(zabs, xv, j0, True, tab, n_rows, eta_max, z_levels, lbin,
+                                  inv_bin, True, inv_dz, lab, rg, zeta, pres)
+        return _pressure_loop(zabs, xv, j0, True, tab, n_rows, eta_max, z_levels, lbin, inv_bin,
+                              False, inv_dz, lab, rg, zeta, pres)
     if aligned:
-        return _pressure_loop(zabs, sv, tab, s0, inv_ds, n_rows, eta_max, z_levels, lbin,
-                              inv_bin, True, inv_dz, rg, zeta, pres)
-    return _pressure_loop(zabs, sv, tab, s0, inv_ds, n_rows, eta_max, z_levels, lbin, inv_bin,
-                          False, inv_dz, rg, zeta, pres)
+        return _pressure_loop(zabs, xv, j0, False, tab, n_rows, eta_max, z_levels, lbin, inv_bin,
+                              True, inv_dz, lab, rg, zeta, pres)
+    return _pressure_loop(zabs, xv, j0, False, tab, n_rows, eta_max, z_levels, lbin, inv_bin,
+                          False, inv_dz, lab, rg, zeta, pres)
 
 
 @nb.njit(cache=True, inline="always")
-def _pressure_loop(zabs, sv, tab, s0, inv_ds, n_rows, eta_max, z_levels, lbin, inv_bin, aligned,
-                   inv_dz, rg, zeta, pres):
-    """The loop of :func:`_hull_pressure` (``aligned`` a constant where it is inlined).
+def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, inv_bin, aligned,
+                   inv_dz, lab, rg, zeta, pres):
+    """The loop of :func:`_hull_pressure` (``exact``, ``aligned`` constants where it is
+    inlined).
 
     Computed indices are cast to unsigned (numba then skips the negative-index wrap-around,
     a large part of the instructions here); they are non-negative by construction.
@@ -768,13 +804,18 @@ def _pressure_loop(zabs, sv, tab, s0, inv_ds, n_rows, eta_max, z_levels, lbin, i
             pres[v] = 0.0
             dry_lo = min(dry_lo, v)
             continue
-        # the row bracket, clamped to the table as :func:`_interp` does (without branches:
-        # x ≤ 0 gives j = 0, w = 0; x ≥ n_rows − 1 gives j = n_rows − 2, w = 1)
-        x = max((sv[v] - s0) * inv_ds, 0.0)
-        j = min(int(x), j_max)
-        w = min(x - j, 1.0)
-        w1 = 1.0 - w
+        x = xv[v] - j0
+        if exact:  # 0 ≤ x < n_rows − 1: the bracket as it is (fewer steps on the critical path)
+            j = int(x)
+            w = x - j
+        else:
+            # the row bracket, clamped to the table as :func:`_interp` does (without
+            # branches: x ≤ 0 gives j = 0, w = 0; x ≥ n_rows − 1 gives j = n_rows − 2, w = 1)
+            x = max(x, 0.0)
+            j = min(int(x), j_max)
+            w = min(x - j, 1.0)
         r0 = np.uint64(j * n_lc)
+        w1 = 1.0 - w
         r1 = r0 + np.uint64(n_lc)
         ze = z - (tf[r0] * w1 + tf[r1] * w)
         zeta[v] = ze
@@ -783,11 +824,14 @@ def _pressure_loop(zabs, sv, tab, s0, inv_ds, n_rows, eta_max, z_levels, lbin, i
         # exactly), evaluated for the dry vertices too and discarded.
         zc = min(max(ze, z_bot), z_top)
         if aligned:  # the bin is the bracket (a bin one off by rounding: f clamps to 0 or 1)
-            l = lbin[np.uint64(min(int((z_top - zc) * inv_bin), n_bins))]
+            bu = np.uint64(min(int((z_top - zc) * inv_bin), n_bins))
+            l = lbin[bu]
+            # f = (z_l − ζ)/(z_l − z_l+1) from the bin's own coefficients (one load fewer
+            # on the loop's critical path than through l)
+            f = min(max(lab[bu, 0] - zc * lab[bu, 1], 0.0), 1.0)
         else:
             l = _bracket(zc, z_levels, lbin, inv_bin)
-        lu = np.uint64(l)
-        f = min(max((z_levels[lu] - zc) * inv_dz[lu], 0.0), 1.0)
+            f = min(max((z_levels[np.uint64(l)] - zc) * inv_dz[np.uint64(l)], 0.0), 1.0)
         c1 = np.uint64(1 + l)
         c2 = np.uint64(2 + l)
         hd = (1.0 - f) * (tf[r0 + c1] * w1 + tf[r1 + c1] * w) + f * (
@@ -827,7 +871,7 @@ def _hull_sum(pres: np.ndarray, wvt: np.ndarray, n_wet: int, out: np.ndarray) ->
 
 
 @nb.njit(cache=True)
-def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, sv, tab, s0, inv_ds, n_rows, zeta,
+def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows, zeta,
               pres, poly, ppoly, out):
     """The cut-triangle corrections of :func:`_hull_core`, added to ``out``.
 
@@ -858,13 +902,13 @@ def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, sv, tab, s0, inv_ds,
             continue
         # a cut triangle: the dry corners' ζ (for the cut points), then clip
         if z0 == np.inf:
-            z0 = zabs[i0] - _interp(tab, s0, inv_ds, n_rows, sv[i0], 0)
+            z0 = zabs[i0] - _interp_rows(tab, n_rows, xv[i0] - j0, 0)
             zeta[i0] = z0
         if z1 == np.inf:
-            z1 = zabs[i1] - _interp(tab, s0, inv_ds, n_rows, sv[i1], 0)
+            z1 = zabs[i1] - _interp_rows(tab, n_rows, xv[i1] - j0, 0)
             zeta[i1] = z1
         if z2 == np.inf:
-            z2 = zabs[i2] - _interp(tab, s0, inv_ds, n_rows, sv[i2], 0)
+            z2 = zabs[i2] - _interp_rows(tab, n_rows, xv[i2] - j0, 0)
             zeta[i2] = z2
         w = wf[fc]
         if z0 != 0.0 and z1 != 0.0 and z2 != 0.0:
@@ -1030,9 +1074,13 @@ def hull_forces(
     face_span(faces, span)
     wf = np.empty((faces.shape[0], 12))
     face_weights(work_e, faces, wf)
-    _hull_core(work_e, faces.astype(np.uint32), span, wf, wv, zabs, work_s,
-               np.ascontiguousarray(table), s0, 1.0 / ds, n_used, eta_max, z_levels, lbin, inv_bin,
-               _aligned(z_levels, inv_bin), inv_dz, rho * g, work_z, work_p, poly, ppoly, out)
+    xv = np.empty(n_v)
+    for v in range(n_v):
+        xv[v] = (work_s[v] - s0) * (1.0 / ds)
+    _hull_core(work_e, faces.astype(np.uint32), span, wf, wv, zabs, xv, 0.0, False,
+               np.ascontiguousarray(table), n_used, eta_max, z_levels, lbin, inv_bin,
+               _aligned(z_levels, inv_bin), inv_dz, level_affine(z_levels, lbin, inv_dz),
+               rho * g, work_z, work_p, poly, ppoly, out)
 
 
 @nb.njit(cache=True)
@@ -1054,23 +1102,24 @@ def _hydro(t, y, par, verts_b, omega, k, phase, depth_amp_t, z_levels, work) -> 
     """
     misc, hw, tw = work
     rot, fh, fb, nu_dot, amat, f6 = misc
-    faces, wv, zabs, sv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf = hw
+    faces, wv, zabs, xv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf, lab = hw
     rho, g = par[P_RHO], par[P_G]
     cos_b, sin_b, ds = par[P_COSB], par[P_SINB], par[P_DS]
     rotation_matrix(y[3], y[4], y[5], rot)
     ramp_t = par[P_RAMP]
     ramp = 1.0 if t >= ramp_t or ramp_t <= 0.0 else 0.5 * (1.0 - math.cos(math.pi * t / ramp_t))
     s_g = y[0] * cos_b + y[1] * sin_b
-    smin, smax, zlow = _place_zs(verts_b, y[0:3], rot, cos_b, sin_b, zabs, sv)
-    smin = min(smin, s_g)
-    smax = max(smax, s_g)
+    xmin, xmax, zlow = _place_zs(verts_b, y[0:3], rot, cos_b, sin_b, 1.0 / ds, zabs, xv)
     # the cached wave table at t spanning the hull's current extent along s
     inv_bin = wpar[0]
-    slot = _update_table(t, ramp, smin, smax, zlow, ds, omega, k, phase, depth_amp_t,
+    slot = _update_table(t, ramp, xmin, xmax, zlow, ds, omega, k, phase, depth_amp_t,
                          z_levels, lbin, inv_bin, tw)
-    _hull_core(verts_b, faces, span, wf, wv, zabs, sv, tw[0][slot], tw[2][slot, 0] * ds, 1.0 / ds,
-               tw[2][slot, 1], tw[1][slot, 1], z_levels, lbin, inv_bin, wpar[1] != 0.0, inv_dz,
-               rho * g, zeta, pres, poly, ppoly, f6)
+    j0, n_rows = tw[2][slot, 0], tw[2][slot, 1]
+    # the brackets as they are unless the table was cut short (n_s rows, extreme yaw)
+    exact = math.floor(xmin) >= j0 and math.floor(xmax) + 1 <= j0 + n_rows - 1
+    _hull_core(verts_b, faces, span, wf, wv, zabs, xv, float(j0), exact, tw[0][slot], n_rows,
+               tw[1][slot, 1], z_levels, lbin, inv_bin,
+               wpar[1] != 0.0, inv_dz, lab, rho * g, zeta, pres, poly, ppoly, f6)
     # body → earth axes
     for a in range(3):
         fh[a] = rot[a, 0] * f6[0] + rot[a, 1] * f6[1] + rot[a, 2] * f6[2]
@@ -1494,7 +1543,8 @@ def make_sim_work(verts_b: np.ndarray, faces: np.ndarray, n_s: int, k: np.ndarra
     wf = np.empty((faces.shape[0], 12))
     face_weights(verts_b, faces, wf)
     hw = (faces.astype(np.uint32), wv, np.empty(n_v), np.empty(n_v), np.empty(n_v), np.empty(n_v),
-          np.empty((4, 3)), np.empty(4), lbin, inv_dz, wpar, span, wf)
+          np.empty((4, 3)), np.empty(4), lbin, inv_dz, wpar, span, wf,
+          level_affine(z_levels, lbin, inv_dz))
     dc = np.empty(max(n_c, 1))
     dsn = np.empty(max(n_c, 1))
     _phasor_steps(k, ds, dc, dsn)
