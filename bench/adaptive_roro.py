@@ -5,7 +5,9 @@ Hs 2.5 and 3.5 m (Tp = 4 sqrt(Hs)), 10 realisations per cell of 300 s (a short-d
 variant of the MSC.141 matrix, so that the full grid of 500 runs fits a bench run): the full
 grid and ``--adaptive`` are swept into two folders and compared — runs used, the logistic
 limiting KG and its 95 % interval, the MSC.141 reading, and whether every adaptive run equals
-the full grid's run of the same coordinates.
+the full grid's run of the same coordinates — and the fewest runs any plan could need for the
+full grid's precision on the same p(KG) curve (:func:`logistic_run_bound`: where capsize is a
+coin-flip over a wide KG band, no plan reaches it with a small share of the runs).
 
 Run: ``.venv/bin/python bench/adaptive_roro.py [-j 2] [--out DIR] [--hs "2.5, 3.5"]
 [--duration 300] [--kg "5.0, 8.0, 0.125"]`` (about 10-15 min on 2 cores with the defaults).
@@ -21,6 +23,8 @@ import time
 from pathlib import Path
 
 import pandas as pd
+
+from shipstab_cli.results.stats import logistic_run_bound
 
 ROOT = Path(__file__).resolve().parents[1]
 PRESET = """description: adaptive demonstration ({duration:g} s, 10 realisations, Hs {hs})
@@ -82,6 +86,11 @@ def main() -> None:
                   f"[{lg.kg_limit_low_m:.3f}, {lg.kg_limit_high_m:.3f}] (width "
                   f"{lg.kg_limit_high_m - lg.kg_limit_low_m:.3f} m, {lg.status}); "
                   f"MSC.141 KG {ms.kg_limit_m:.3f} m")
+        full = runs["full"][runs["full"]["hs_m"] == hs]
+        bound = logistic_run_bound(full["kg_m"], full["outcome"] == "capsize")
+        print(f"  Hs {hs:.1f} m: the fewest runs any plan needs for the full grid's precision "
+              f"(Fisher bound, logistic_run_bound): {bound:.0f} ({bound / len(full):.0%} of "
+              f"the full grid)")
     key = ["kg_m", "hs_m", "tp_s", "realisation"]
     m = runs["adaptive"].merge(runs["full"], on=key, suffixes=("", "_full"))
     same = bool((m["outcome"] == m["outcome_full"]).all()

@@ -22,6 +22,7 @@ from shipstab_cli.results.stats import (
     boundary_table,
     cell_table,
     logistic_limit,
+    logistic_run_bound,
     msc141_limit,
     wilson_interval,
 )
@@ -103,6 +104,24 @@ def test_logistic_separated_and_quasi_separated():
     fit = logistic_limit(kg, mixed)
     assert fit.status == "separated" and fit.kg == pytest.approx(4.0)
     assert 3.5 < fit.low < 4.0 < fit.high < 4.5
+
+
+def test_logistic_run_bound_two_point_design():
+    # runs split evenly between m ± d: the cross terms of the Fisher information cancel, so
+    # Var(m̂) = 1 / (N b² p(1 − p)) and the bound is N · 4 p(1 − p), p = σ(b d) at either point
+    # (checked here on a data set whose fitted p at ± d is the observed 0.2 and 0.8)
+    n = 50
+    kg = np.r_[np.full(n, 3.0), np.full(n, 5.0)]
+    y = np.r_[np.arange(n) < 10, np.arange(n) < 40]
+    fit = logistic_limit(kg, y)
+    assert fit.kg == pytest.approx(4.0, abs=1e-6)
+    assert fit.slope == pytest.approx(math.log(4.0), rel=1e-6)
+    assert logistic_run_bound(kg, y) == pytest.approx(2 * n * 4 * 0.2 * 0.8, rel=1e-6)
+    # runs far out in the tails carry little information: the bound falls well below N
+    far = np.r_[kg, np.full(n, 0.0), np.full(n, 8.0)]
+    yfar = np.r_[y, np.zeros(n, bool), np.ones(n, bool)]
+    assert logistic_run_bound(far, yfar) < 0.8 * far.size
+    assert math.isnan(logistic_run_bound(kg, kg > 4.0))  # separated: no finite slope
 
 
 def test_logistic_degenerate_data():
@@ -223,31 +242,65 @@ def plan_until_done(plan: SeriesPlan, outcome) -> int:
             plan.record(t.kg, t.realisation, outcome(t.kg, t.realisation))
 
 
-def test_adaptive_plan_synthetic():
+def _synthetic_series(slope: float, seed: int):
+    """Full grid (KG 3.0-5.0 m every 0.05, N = 10) and adaptive plan on a logistic p(KG) with
+    its limit at 4.2 m; one sea per realisation for all KG (common random numbers)."""
     kgs = np.round(np.arange(3.0, 5.0001, 0.05), 6)
     n = 10
-    u = np.random.default_rng(7).random(n)  # one sea per realisation, all KG (CRN)
+    u = np.random.default_rng(seed).random(3 * n)
 
     def outcome(kg: float, r: int) -> str:
-        p = 1.0 / (1.0 + math.exp(-12.0 * (kg - 4.2)))
+        p = 1.0 / (1.0 + math.exp(-slope * (kg - 4.2)))
         return "capsize" if u[r] < p else "survive"
 
     full_kg = [k for k in kgs for r in range(n)]
     full_y = [outcome(k, r) == "capsize" for k in kgs for r in range(n)]
-    full = logistic_limit(full_kg, full_y)
     plan = SeriesPlan(kgs, 2.0, 5.657, n)
     plan_until_done(plan, outcome)
-    used = len(plan.outcomes)
-    assert used <= 0.4 * len(full_kg)
     kg = [plan.kgs[i] for i, _ in plan.outcomes]
     y = [bool(v) for v in plan.outcomes.values()]
-    adaptive = logistic_limit(kg, y)
-    assert full.low <= adaptive.kg <= full.high
+    return (logistic_limit(full_kg, full_y), len(full_kg), plan, logistic_limit(kg, y),
+            logistic_run_bound(full_kg, full_y))
+
+
+@pytest.mark.parametrize("slope", [12.0, 30.0])
+def test_adaptive_plan_reaches_the_grid_precision(slope):
+    """The plan stops at the full grid's expected precision: over four seas per curve, the
+    realised 95 % interval is within 20 % of the grid's width (each; a profile interval
+    scatters about its expectation) and 10 % on average, the estimate inside the grid's
+    interval, with at most 40 % of the grid's runs on average and never more than its own
+    count; and it needs more runs than the Fisher bound, which no plan can beat."""
+    shares, ratios = [], []
+    for seed in (7, 1, 2, 3):
+        full, n_full, plan, adaptive, bound = _synthetic_series(slope, seed)
+        used = len(plan.outcomes)
+        assert full.status == adaptive.status == "ok"
+        assert full.low <= adaptive.kg <= full.high
+        ratio = (adaptive.high - adaptive.low) / (full.high - full.low)
+        assert ratio <= 1.2
+        assert bound < used <= n_full
+        shares.append(used / n_full)
+        ratios.append(ratio)
+    assert np.mean(shares) <= 0.4
+    assert np.mean(ratios) <= 1.1
+
+
+def test_adaptive_plan_shallow_curve_stops_at_the_grid_count():
+    """A shallow p(KG) (the whole grid informative) cannot be beaten: the plan ends by the
+    grid's own run count (its precision rounds; the MSC.141 cell may add its N runs)."""
+    full, n_full, plan, adaptive, bound = _synthetic_series(4.0, 7)
+    assert n_full - 2 * probe_count(10) < len(plan.outcomes) <= n_full + 10
+    assert bound > 0.5 * n_full
+
+
+def test_adaptive_plan_replays_from_its_runs():
+    full, n_full, plan, adaptive, bound = _synthetic_series(12.0, 7)
     # the plan is a function of the finished runs only: a fresh plan fed the same runs in
     # another order is done too (what a resumed sweep relies on)
-    replay = SeriesPlan(kgs, 2.0, 5.657, n)
+    kgs = plan.kgs
+    replay = SeriesPlan(kgs, 2.0, 5.657, 10)
     for (i, r), v in reversed(list(plan.outcomes.items())):
-        replay.record(plan.kgs[i], r, "capsize" if v else "survive")
+        replay.record(kgs[i], r, "capsize" if v else "survive")
     assert replay.next_tasks() == []
     assert probe_count(10) == 4 and probe_count(1) == 1
 

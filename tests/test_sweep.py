@@ -290,7 +290,7 @@ def test_force_replaces_other_results(tmp_path, reference):
 
 def test_adaptive_beats_the_grid(work):
     """Hs 2 m over 25 KG values 4.0-5.2 m, 10 realisations: the adaptive sweep uses <= 40 %
-    of the grid's 250 runs and lands inside the full grid's interval."""
+    of the grid's 250 runs for the grid's precision and lands inside its interval."""
     case = write_case(work, name="adapt-barge", kg="{start: 4.0, stop: 5.2, step: 0.05}",
                       hs="[2.0]", n=10)
     full, adaptive = work / "full", work / "adaptive"
@@ -308,12 +308,18 @@ def test_adaptive_beats_the_grid(work):
     assert low <= ab.loc["logistic", "kg_limit_m"] <= high
     width_full = high - low
     width_adaptive = ab.loc["logistic", "kg_limit_high_m"] - ab.loc["logistic", "kg_limit_low_m"]
-    assert width_adaptive < 1.5 * width_full
+    # the plan stops at the grid's expected precision; 10 % for the scatter of a realised
+    # profile interval about its expectation
+    assert width_adaptive <= 1.1 * width_full
     assert ab.loc["msc141", "kg_limit_m"] == fb.loc["msc141", "kg_limit_m"]
-    # every adaptive run is the full grid's run of the same coordinates
+    print(f"adaptive {len(a['runs'])} runs, width {width_adaptive:.4f} m vs the grid's "
+          f"{width_full:.4f} m")
+    # every adaptive run of a grid realisation (< N) is the full grid's run of the same
+    # coordinates; the others are further seas of the cells near the limit (up to 3N)
     key = ["kg_m", "hs_m", "tp_s", "realisation"]
     merged = a["runs"].merge(f["runs"], on=key, suffixes=("", "_full"))
-    assert len(merged) == len(a["runs"])
+    assert len(merged) == int((a["runs"]["realisation"] < 10).sum())
+    assert a["runs"]["realisation"].max() < 30
     assert (merged["outcome"] == merged["outcome_full"]).all()
     assert (merged["max_abs_roll_deg"] == merged["max_abs_roll_deg_full"]).all()
 

@@ -62,6 +62,7 @@ __all__ = [
     "boundary_table",
     "cell_table",
     "logistic_limit",
+    "logistic_run_bound",
     "msc141_limit",
     "wilson_interval",
 ]
@@ -239,6 +240,32 @@ def _crossing(lp: Callable[[float], float], level: float, start: float, end: flo
             return float(brentq(lambda t: lp(t) - level, a, b, xtol=1e-9))
         previous = m
     return math.inf if end > start else -math.inf
+
+
+def logistic_run_bound(kg: Sequence[float] | np.ndarray,
+                       capsized: Sequence[bool] | np.ndarray) -> float:
+    """The fewest runs any design would need to estimate the logistic limit as precisely as
+    these runs do (NaN without an ordinary fit: status ``ok`` or ``extrapolated``).
+
+    With logit p = b (KG − m), a run at KG x carries Fisher information b² p(1 − p) ≤ b²/4
+    about m (the maximum at x = m), even when the slope b is known; N runs therefore give
+    Var(m̂) ≥ 4 / (N b²), and matching the variance V of these runs' estimate (the inverse
+    Fisher information of (m, b) at the fit) takes N ≥ 4 / (b̂² V). An unknown slope only
+    raises the count (runs at p = 0.5 say nothing about b). Used to judge an adaptive plan
+    against the best any plan could do on the same p(KG) curve.
+    """
+    fit = logistic_limit(kg, capsized)
+    if fit.status not in ("ok", "extrapolated"):
+        return math.nan
+    x = np.asarray(kg, dtype=np.float64)
+    m, b = fit.kg, fit.slope
+    p = 0.5 * (1.0 + np.tanh(0.5 * b * (x - m)))
+    w = p * (1.0 - p)
+    d = x - m
+    info = np.array([[b * b * w.sum(), -b * (w * d).sum()],
+                     [-b * (w * d).sum(), (w * d * d).sum()]])
+    var_m = float(np.linalg.inv(info)[0, 0])
+    return 4.0 / (b * b * var_m)
 
 
 # ---------------------------------------------------------------------------------------------

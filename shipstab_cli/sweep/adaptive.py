@@ -9,11 +9,24 @@ cell, and r = max(2, ⌈N/3⌉) "probe" realisations:
    survives in more than half.
 2. **Bisection.** With ``lo = 0``, ``hi = K − 1``: the middle cell gets r runs; it becomes
    ``hi`` if at least half capsize, else ``lo``; until ``hi = lo + 1``.
-3. **Refinement.** The cells ``lo − 1 … hi + 1`` get N runs each.
-4. **Interval cover.** The logistic limit (:func:`~shipstab_cli.results.stats.logistic_limit`)
-   is fitted to all runs of the series; every grid cell inside its 95 % interval, and one
-   more on each side, gets N runs. Repeated until no cell is added (an open-ended interval
-   so grows one cell per round toward the end of the grid).
+3. **Refinement.** The two cells ``lo``, ``hi`` around the transition get N runs each.
+4. **Precision rounds.** The logistic limit (:func:`~shipstab_cli.results.stats.logistic_limit`)
+   is fitted to all runs of the series. With an ordinary fit (m̂, b̂) inside the grid, the
+   plan compares the variance of m̂ its runs give, V = [I⁻¹]_mm with the Fisher information
+   I = Σ_runs p(1 − p) g gᵀ, g = (−b̂, KG − m̂), with the variance the full grid would give
+   at the same fit (every cell N runs): while V is larger, the two cells whose next r runs
+   (the next realisations of the cell, up to 3N: more seas than the grid's N where the
+   information is, near the limit) lower V the most get them. A subset of the full grid's
+   own runs always carries less information than the grid; runs concentrated where
+   p(1 − p) is large (it is ≤ 1/4, the grid's cells far from the limit carry almost none)
+   reach the grid's precision with fewer
+   (:func:`~shipstab_cli.results.stats.logistic_run_bound` gives the fewest any plan could
+   need). So the plan stops when it has the full grid's
+   precision, expected at the current fit, or before it would make more runs than the grid.
+   Without an ordinary fit (separated outcomes, a limit outside the grid) it falls back to
+   covering the interval: every grid cell inside the 95 % interval, and one more on each side, gets
+   N runs, until no cell is added (an open-ended interval so grows one cell per round toward
+   the end of the grid).
 5. **MSC.141 cell.** The cell just below the lowest KG with a capsize gets its r probe runs
    and, if none of them capsizes, N (if one of them capsizes, that cell is the lowest with a
    capsize, and the next round asks for the one below): the ``msc141`` reading gets a
@@ -25,8 +38,9 @@ runs entering the plan's state only when the whole round has finished (so the pa
 of an interrupted sweep changes no decision: :meth:`SeriesPlan.next_tasks` asks for its
 missing runs first); the bisection decisions use only realisations ``0 … r − 1`` of a cell
 (so later top-ups do not change the path), and every task is realisation ``i`` of a grid cell
-as in the full grid. A resumed adaptive sweep therefore makes the same decisions and ends
-with the same tables, and every run it makes is a run the full grid would make too.
+with its seed from its coordinates. A resumed adaptive sweep therefore makes the same
+decisions and ends with the same tables, and every run of a realisation below N is the run
+the full grid makes at the same coordinates.
 """
 
 from __future__ import annotations
@@ -36,10 +50,20 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..results.stats import logistic_limit
+from ..results.stats import LogisticLimit, logistic_limit
 from .tasks import Task
 
 __all__ = ["SeriesPlan", "probe_count"]
+
+
+def _var_m(info: np.ndarray) -> float:
+    """[I⁻¹]_mm of a 2 × 2 information matrix of (m, b) (inf if singular)."""
+    det = info[0, 0] * info[1, 1] - info[0, 1] * info[1, 0]
+    return float(info[1, 1] / det) if det > 0.0 else math.inf
+
+
+PRECISION_CAP = 3
+"""Step 4 runs a cell's realisations up to this many times the grid's N."""
 
 
 def probe_count(n: int) -> int:
@@ -55,6 +79,7 @@ class SeriesPlan:
         self.hs, self.tp = hs, tp
         self.n = realisations
         self.r = probe_count(realisations)
+        self.cap = PRECISION_CAP * realisations  # realisations per cell in step 4
         # outcome per (kg index, realisation): True capsize, False survive, None diverged;
         # ``finished`` holds every run reported, ``outcomes`` (the plan's state) only those
         # of whole rounds
@@ -116,11 +141,15 @@ class SeriesPlan:
                     hi = mid
                 else:
                     lo = mid
-            zone = set(range(max(0, lo - 1), min(k, hi + 2)))
+            zone = set(range(lo, hi + 1))
         need = self._missing(sorted(zone), self.n)
         if need:
             return need
-        need = self._missing(self._cover(), self.n)
+        fit = self._fit()
+        if fit is not None and fit.status == "ok":
+            need = self._precision_round(fit.kg, fit.slope)
+        else:
+            need = self._missing(self._cover(fit), self.n)
         if need:
             return need
         cell = self._msc141_cell()
@@ -133,15 +162,53 @@ class SeriesPlan:
         below = capsized[0] - 1 if capsized else -1
         return [below] if below >= 0 else []
 
-    def _cover(self) -> list[int]:
-        """Grid cells inside the logistic interval (and one beyond an open end)."""
+    def _fit(self) -> LogisticLimit | None:
+        """The logistic limit of the plan's runs (None without any)."""
         kg, cap = [], []
         for (i, _), v in sorted(self.outcomes.items()):
             if v is not None:
                 kg.append(self.kgs[i])
                 cap.append(v)
-        fit = logistic_limit(kg, cap)
-        if math.isnan(fit.low) and math.isnan(fit.high):
+        return logistic_limit(kg, cap) if kg else None
+
+    def _counts(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per grid cell: runs that count (capsize or survive) and realisations used."""
+        counted = np.zeros(len(self.kgs))
+        used = np.zeros(len(self.kgs), dtype=np.int64)
+        for (i, _), v in self.outcomes.items():
+            used[i] += 1
+            counted[i] += v is not None
+        return counted, used
+
+    def _precision_round(self, m: float, b: float) -> list[Task]:
+        """The next r runs of the two cells that lower Var(m̂) the most, or nothing once it is
+        no larger than the full grid's (module docstring, step 4)."""
+        x = np.array(self.kgs)
+        d = x - m
+        p = 0.5 * (1.0 + np.tanh(0.5 * b * d))
+        w = p * (1.0 - p)
+        # per-run information matrices of the cells, (K, 2, 2)
+        g = np.stack([np.full_like(d, -b), d], axis=1)
+        cell_info = w[:, None, None] * g[:, :, None] * g[:, None, :]
+        counted, used = self._counts()
+        target = _var_m(self.n * cell_info.sum(axis=0))
+        now = np.einsum("k,kij->ij", counted, cell_info)
+        if _var_m(now) <= target or used.sum() + 2 * self.r > self.n * len(x):
+            return []  # the grid's precision, or (a curve too shallow to beat) its run count
+        gains = []
+        for i in range(len(x)):
+            add = min(self.r, self.cap - int(used[i]))
+            if add > 0:
+                gains.append((_var_m(now + add * cell_info[i]), i, add))
+        tasks: list[Task] = []
+        for _, i, add in sorted(gains)[:2]:
+            free = [j for j in range(self.cap) if (i, j) not in self.outcomes]
+            tasks += [Task(self.kgs[i], self.hs, self.tp, j) for j in free[:add]]
+        return tasks
+
+    def _cover(self, fit: LogisticLimit | None) -> list[int]:
+        """Grid cells inside the logistic interval (and one beyond an open end)."""
+        if fit is None or (math.isnan(fit.low) and math.isnan(fit.high)):
             return []
         grid = np.array(self.kgs)
         low = fit.low if math.isfinite(fit.low) else -math.inf
