@@ -74,7 +74,7 @@ How the time loop keeps this cheap (issue 4; design §8):
   vectorised placement), the row bracket needs no clamping when the table holds every
   vertex's rows (always, unless a yaw beyond the table's ±20° allowance cuts it short), and
   each level bin carries its bracket's interpolation coefficients (:func:`level_affine`):
-  ~5 % less time per stage on the DTMB 5415, the same results to round-off.
+  1–5 % less time per stage on the DTMB 5415, the same results to round-off.
   With the vertices sorted by height and the faces by their lowest vertex (:func:`hull_order`),
   only the faces between the last wet and the first dry vertex index can be cut, so the cut
   scan looks at a narrow band of faces (:func:`face_span`) and the weighted sum stops after
