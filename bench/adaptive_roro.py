@@ -56,6 +56,8 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=300.0, help="run duration, s")
     ap.add_argument("--kg", default="5.0, 8.0, 0.125",
                     help="KG grid 'start, stop, step', m")
+    ap.add_argument("--reuse-full", action="store_true",
+                    help="keep a finished full-grid sweep in OUT/full (same case and preset)")
     a = ap.parse_args()
     kg0, kg1, dkg = (float(v) for v in a.kg.split(","))
     # MSC.141's 180-s mean-heel window for runs of at least 30 min, 60 s for the short variant
@@ -71,6 +73,9 @@ def main() -> None:
     preset.write_text(PRESET.format(duration=a.duration, hs=a.hs, window=window))
     wall = {}
     for name, adaptive in (("full", False), ("adaptive", True)):
+        if name == "full" and a.reuse_full and (a.out / "full" / "runs.parquet").exists():
+            wall[name] = float("nan")
+            continue
         wall[name] = _sweep(case, preset, a.out / name, a.j, adaptive)
     runs = {n: pd.read_parquet(a.out / n / "runs.parquet") for n in wall}
     bnd = {n: pd.read_parquet(a.out / n / "boundary.parquet") for n in wall}
@@ -93,9 +98,12 @@ def main() -> None:
               f"the full grid)")
     key = ["kg_m", "hs_m", "tp_s", "realisation"]
     m = runs["adaptive"].merge(runs["full"], on=key, suffixes=("", "_full"))
+    roll, roll_full = m["max_abs_roll_deg"], m["max_abs_roll_deg_full"]  # NaN: static capsize
     same = bool((m["outcome"] == m["outcome_full"]).all()
-                and (m["max_abs_roll_deg"] == m["max_abs_roll_deg_full"]).all())
-    print(f"every adaptive run equals the full grid's run: {same} ({len(m)} matched)")
+                and ((roll == roll_full) | (roll.isna() & roll_full.isna())).all())
+    extra = int((runs["adaptive"]["realisation"] >= 10).sum())
+    print(f"every adaptive run of a grid realisation equals the full grid's run: {same} "
+          f"({len(m)} matched; {extra} runs of further seas near the limit)")
 
 
 if __name__ == "__main__":
