@@ -61,6 +61,8 @@ __all__ = [
     "LogisticLimit",
     "boundary_table",
     "cell_table",
+    "limit_variance",
+    "logistic_information",
     "logistic_limit",
     "logistic_run_bound",
     "msc141_limit",
@@ -257,15 +259,24 @@ def logistic_run_bound(kg: Sequence[float] | np.ndarray,
     fit = logistic_limit(kg, capsized)
     if fit.status not in ("ok", "extrapolated"):
         return math.nan
-    x = np.asarray(kg, dtype=np.float64)
-    m, b = fit.kg, fit.slope
-    p = 0.5 * (1.0 + np.tanh(0.5 * b * (x - m)))
-    w = p * (1.0 - p)
-    d = x - m
-    info = np.array([[b * b * w.sum(), -b * (w * d).sum()],
-                     [-b * (w * d).sum(), (w * d * d).sum()]])
-    var_m = float(np.linalg.inv(info)[0, 0])
+    b = fit.slope
+    var_m = limit_variance(logistic_information(kg, fit.kg, b).sum(axis=0))
     return 4.0 / (b * b * var_m)
+
+
+def logistic_information(kg: Sequence[float] | np.ndarray, m: float, b: float) -> np.ndarray:
+    """Fisher information about (m, b) of one run at each KG under p = σ(b (KG − m)):
+    array (n, 2, 2), p(1 − p) g gᵀ with g = ∂η/∂(m, b) = (−b, KG − m)."""
+    d = np.asarray(kg, dtype=np.float64) - m
+    p = 0.5 * (1.0 + np.tanh(0.5 * b * d))
+    g = np.stack([np.full_like(d, -b), d], axis=1)
+    return (p * (1.0 - p))[:, None, None] * g[:, :, None] * g[:, None, :]
+
+
+def limit_variance(info: np.ndarray) -> float:
+    """Var(m̂) = [I⁻¹]_mm of a 2 × 2 information matrix of (m, b) (inf if singular)."""
+    det = info[0, 0] * info[1, 1] - info[0, 1] * info[1, 0]
+    return float(info[1, 1] / det) if det > 0.0 else math.inf
 
 
 # ---------------------------------------------------------------------------------------------

@@ -21,12 +21,11 @@ cell, and r = max(2, ⌈N/3⌉) "probe" realisations:
    p(1 − p) is large (it is ≤ 1/4, the grid's cells far from the limit carry almost none)
    reach the grid's precision with fewer
    (:func:`~shipstab_cli.results.stats.logistic_run_bound` gives the fewest any plan could
-   need). So the plan stops when it has the full grid's
-   precision, expected at the current fit, or before it would make more runs than the grid.
-   Without an ordinary fit (separated outcomes, a limit outside the grid) it falls back to
-   covering the interval: every grid cell inside the 95 % interval, and one more on each side, gets
-   N runs, until no cell is added (an open-ended interval so grows one cell per round toward
-   the end of the grid).
+   need). So the plan stops when it has the full grid's precision, expected at the current
+   fit, or before it would make more runs than the grid. Without an ordinary fit (separated
+   outcomes, a limit outside the grid) it falls back to covering the interval: every grid
+   cell inside the 95 % interval, and one more on each side, gets N runs, until no cell is
+   added (an open-ended interval so grows one cell per round toward the end of the grid).
 5. **MSC.141 cell.** The cell just below the lowest KG with a capsize gets its r probe runs
    and, if none of them capsizes, N (if one of them capsizes, that cell is the lowest with a
    capsize, and the next round asks for the one below): the ``msc141`` reading gets a
@@ -50,16 +49,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..results.stats import LogisticLimit, logistic_limit
+from ..results.stats import LogisticLimit, limit_variance, logistic_information, logistic_limit
 from .tasks import Task
 
 __all__ = ["SeriesPlan", "probe_count"]
-
-
-def _var_m(info: np.ndarray) -> float:
-    """[I⁻¹]_mm of a 2 × 2 information matrix of (m, b) (inf if singular)."""
-    det = info[0, 0] * info[1, 1] - info[0, 1] * info[1, 0]
-    return float(info[1, 1] / det) if det > 0.0 else math.inf
 
 
 PRECISION_CAP = 3
@@ -183,23 +176,18 @@ class SeriesPlan:
     def _precision_round(self, m: float, b: float) -> list[Task]:
         """The next r runs of the two cells that lower Var(m̂) the most, or nothing once it is
         no larger than the full grid's (module docstring, step 4)."""
-        x = np.array(self.kgs)
-        d = x - m
-        p = 0.5 * (1.0 + np.tanh(0.5 * b * d))
-        w = p * (1.0 - p)
-        # per-run information matrices of the cells, (K, 2, 2)
-        g = np.stack([np.full_like(d, -b), d], axis=1)
-        cell_info = w[:, None, None] * g[:, :, None] * g[:, None, :]
+        k = len(self.kgs)
+        cell_info = logistic_information(self.kgs, m, b)  # one run in each cell, (K, 2, 2)
         counted, used = self._counts()
-        target = _var_m(self.n * cell_info.sum(axis=0))
+        target = limit_variance(self.n * cell_info.sum(axis=0))
         now = np.einsum("k,kij->ij", counted, cell_info)
-        if _var_m(now) <= target or used.sum() + 2 * self.r > self.n * len(x):
+        if limit_variance(now) <= target or used.sum() + 2 * self.r > self.n * k:
             return []  # the grid's precision, or (a curve too shallow to beat) its run count
         gains = []
-        for i in range(len(x)):
+        for i in range(k):
             add = min(self.r, self.cap - int(used[i]))
             if add > 0:
-                gains.append((_var_m(now + add * cell_info[i]), i, add))
+                gains.append((limit_variance(now + add * cell_info[i]), i, add))
         tasks: list[Task] = []
         for _, i, add in sorted(gains)[:2]:
             free = [j for j in range(self.cap) if (i, j) not in self.outcomes]
