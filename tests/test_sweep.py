@@ -290,7 +290,8 @@ def test_force_replaces_other_results(tmp_path, reference):
 
 def test_adaptive_beats_the_grid(work):
     """Hs 2 m over 25 KG values 4.0-5.2 m, 10 realisations: the adaptive sweep uses <= 40 %
-    of the grid's 250 runs for the grid's precision and lands inside its interval."""
+    of the grid's 250 runs for the grid's precision and lands inside its interval; -j 1 and
+    -j 2 give the same adaptive tables."""
     case = write_case(work, name="adapt-barge", kg="{start: 4.0, stop: 5.2, step: 0.05}",
                       hs="[2.0]", n=10)
     full, adaptive = work / "full", work / "adaptive"
@@ -322,6 +323,11 @@ def test_adaptive_beats_the_grid(work):
     assert a["runs"]["realisation"].max() < 30
     assert (merged["outcome"] == merged["outcome_full"]).all()
     assert (merged["max_abs_roll_deg"] == merged["max_abs_roll_deg_full"]).all()
+    # the plan depends on the finished runs only, not on how many processes ran them
+    one_job = work / "adaptive-j1"
+    res = sweep(case, "-o", one_job, "-j", "1", "--adaptive", "--quiet")
+    assert res.exit_code == 0, res.output + res.stderr
+    assert_same_tables(adaptive, one_job)
 
 
 def test_progress_modes():
