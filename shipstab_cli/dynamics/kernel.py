@@ -918,11 +918,16 @@ def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows,
             k = 0 if (z0 < 0.0) == one else (1 if (z1 < 0.0) == one else 2)
             kq = 1 if k == 0 else (2 if k == 1 else 0)
             kr = 2 if k == 0 else (0 if k == 1 else 1)
-            io = faces[fc, np.uint64(k)]
-            iq = faces[fc, np.uint64(kq)]
-            ir = faces[fc, np.uint64(kr)]
-            zo, zq, zr = zeta[io], zeta[iq], zeta[ir]
-            po, pq, pr = pres[io], pres[iq], pres[ir]
+            # the corners' ζ and p by selection (not reloaded through the picked indices)
+            q0 = pres[i0]
+            q1 = pres[i1]
+            q2 = pres[i2]
+            zo = z0 if k == 0 else (z1 if k == 1 else z2)
+            zq = z1 if k == 0 else (z2 if k == 1 else z0)
+            zr = z2 if k == 0 else (z0 if k == 1 else z1)
+            po = q0 if k == 0 else (q1 if k == 1 else q2)
+            pq = q1 if k == 0 else (q2 if k == 1 else q0)
+            pr = q2 if k == 0 else (q0 if k == 1 else q1)
             t1 = zo / (zo - zq)
             t2 = zr / (zr - zo)
             # weights of the points O, Q, R, xq, xr in 12 ∫ p r dS / |N| and β = 3 ∫ p dS / |N|
