@@ -1,16 +1,18 @@
 """Benchmark: simulated seconds per wall second of one 1800 s irregular-sea realisation.
 
 Box barge (100 × 20 × 10 m, 2048 triangles) and the DTMB 5415 mesh (3436 triangles), JONSWAP
-Hs 4 m, Tp 8 s, γ 3.3, 120 components, beam seas, RK4 at the default step, one core, after
-compilation; nonlinear hydrostatics + Froude–Krylov on the instantaneous wetted hull, viscous
-roll damping, heading-line springs, and (``--radiation``) a fitted radiation memory from a
-small Capytaine database. Prints the real-time factor and runs per minute; ``make bench``.
+Hs 4 m, Tp 8 s, γ 3.3, 120 components, beam seas, the Runge–Kutta–Nyström step at the default
+time step, one core, after compilation; nonlinear hydrostatics + Froude–Krylov on the
+instantaneous wetted hull, viscous roll damping and heading-line springs (no radiation memory:
+its few states cost little beside the hull). Prints the real-time factor and runs per minute;
+``make bench``.
 
 The machine may be shared: each ship runs ``--repeat`` times (same realisation) and the best
 wall time counts (the others are printed: their spread is the noise of the machine), plus the
-wall time per RK4 stage (4 right-hand sides per step). The CPU time of the run (the process's
-own time on its core) is printed too: on a machine where other processes compete for the
-cores, it is what one dedicated core would take (caches and memory bandwidth still shared).
+wall time per time step (4 right-hand sides, 3 of which integrate the hull pressure: stages 2
+and 3 share it). The CPU time of the run (the process's own time on its core) is printed too:
+on a machine where other processes compete for the cores, it is what one dedicated core would
+take (caches and memory bandwidth still shared).
 """
 
 from __future__ import annotations
@@ -74,15 +76,15 @@ def main() -> None:
             cpus.append(time.process_time() - c0)
         wall = min(walls)
         cpu = min(cpus)
-        stages = 4 * res.t_end / settings.time_step
+        steps = res.t_end / settings.time_step
         print(f"  {name:<10s} {mesh.n_faces:5d} triangles: {res.t_end:.0f} s simulated in "
               f"{wall:6.2f} s wall -> {res.t_end / wall:7.1f}x real time, "
-              f"{60.0 / wall:6.1f} runs/min/core, {1e6 * wall / stages:5.1f} us/stage "
+              f"{60.0 / wall:6.1f} runs/min/core, {1e6 * wall / steps:5.1f} us/step "
               f"({res.outcome}, max roll {res.max_abs_roll_deg:.1f} deg; best of "
               f"{len(walls)}: {', '.join(f'{w:.2f}' for w in walls)} s)")
         print(f"  {'':<10s} {'':5s}            CPU time of the run (the core's own work, "
               f"robust to other processes on the machine): {cpu:6.2f} s -> "
-              f"{res.t_end / cpu:7.1f}x real time, {1e6 * cpu / stages:5.1f} us/stage")
+              f"{res.t_end / cpu:7.1f}x real time, {1e6 * cpu / steps:5.1f} us/step")
 
 
 if __name__ == "__main__":

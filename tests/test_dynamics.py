@@ -43,7 +43,7 @@ def test_calm_water_equilibrium_is_kept():
 
 def test_rigid_roll_period_and_energy_conservation():
     """No radiation, no damping: T = 2π kxx/√(g GM) within 1 %; amplitude kept within 1 % over
-    30 periods at the default step 0.05 s (RK4)."""
+    30 periods at the default step (0.1 s, Runge–Kutta–Nyström)."""
     hull, body, pose, g = box_case(kxx=7.0)
     gm = condition(hull, 10_000.0, g, pose).gm_m
     t_ref = 2 * math.pi * 7.0 / math.sqrt(G * gm)
@@ -53,6 +53,63 @@ def test_rigid_roll_period_and_energy_conservation():
     assert zero_crossing_period(t, roll) == pytest.approx(t_ref, rel=0.01)
     late = roll[t > t[-1] - 2 * t_ref]
     assert np.max(late) == pytest.approx(1.0, rel=0.01)
+
+
+def _j_matrix(q: np.ndarray) -> np.ndarray:
+    """J(q) (6, 6) with q̇ = J ν, as the inverse of the kernel's ν = J⁻¹ q̇ (linear in q̇)."""
+    jinv = np.empty((6, 6))
+    rot = np.empty((3, 3))
+    for c in range(6):
+        y = np.zeros(12)
+        y[:6] = q
+        K._nu_from_qdot(y, np.eye(6)[c], rot)
+        jinv[:, c] = y[6:12]
+    return np.linalg.inv(jinv)
+
+
+def test_second_derivative_of_the_kinematics():
+    """q̈ of the Nyström step (kernel._qdd) is d/dt (J(q) ν) along q̇ = J ν, ν̇ given: central
+    differences of the kernel's own J(q) ν (to 1e-8), for a pose with all three angles."""
+    q = np.array([3.0, -2.0, 0.5, 0.4, -0.3, 0.7])
+    nu = np.array([0.8, -0.5, 0.3, 0.12, -0.07, 0.05])
+    nu_dot = np.array([0.2, 0.1, -0.3, 0.04, 0.03, -0.02])
+    qdot = _j_matrix(q) @ nu
+    y = np.concatenate([q, nu])
+    dy = np.concatenate([qdot, nu_dot])
+    rot = np.empty((3, 3))
+    K.rotation_matrix(q[3], q[4], q[5], rot)
+    qdd = np.empty(6)
+    K._qdd(y, dy, rot, math.cos(q[3]), math.sin(q[3]), math.cos(q[4]), qdd)
+    h = 1e-5
+    fd = (_j_matrix(q + h * qdot) @ (nu + h * nu_dot)
+          - _j_matrix(q - h * qdot) @ (nu - h * nu_dot)) / (2 * h)
+    np.testing.assert_allclose(qdd, fd, rtol=0, atol=1e-8)
+    assert np.all(np.abs(qdd) > 1e-3)  # every component exercised
+
+
+@pytest.mark.parametrize("waves", [Waves.calm(), Waves.regular(1.0, 9.0, heading_deg=90.0)],
+                         ids=["calm", "regular-beam-wave"])
+def test_nystrom_step_is_fourth_order(waves):
+    """The time step (Runge–Kutta–Nyström, kernel module docstring) converges at 4th order:
+    released at 15° heel and 1.5° trim off equilibrium (roll, pitch, heave and, through
+    (I_yy − I_xx) p q, yaw all move), the error against dt = 0.0125 s over 60 s falls ≥ 12×
+    (2⁴ = 16) from dt = 0.2 to 0.1 and from 0.1 to 0.05 s in heave, roll and pitch (and yaw in
+    calm water; in waves its ~1e-6° error meets the table's interpolation kinks)."""
+    _, body, pose, _ = box_case(kg=6.0, tcg=0.3)
+
+    def motions(dt):
+        r = run(body, (pose.z_g, pose.phi, pose.theta + math.radians(1.5)), waves,
+                Settings(duration=60.0, time_step=dt, ramp=0.0, record_hz=5.0),
+                initial_heel_deg=15.0)
+        return np.column_stack([r.series[c] for c in ("z_m", "roll_deg", "pitch_deg",
+                                                      "yaw_deg")])
+
+    ref = motions(0.0125)
+    errs = [np.abs(motions(dt) - ref).max(axis=0) for dt in (0.2, 0.1, 0.05)]
+    n = 4 if waves.omega.size == 0 else 3
+    for coarse, fine in zip(errs[:-1], errs[1:], strict=True):
+        assert np.all(coarse[:n] / fine[:n] > 12.0)
+    assert np.all(np.ptp(ref, axis=0)[:n] > 0.02)  # the motions are there
 
 
 def test_quasi_static_roll_moment_equals_gz():
@@ -100,7 +157,7 @@ def test_steady_list_beyond_mean_heel_threshold_capsizes_after_the_window():
 
 
 def test_blow_up_is_reported_as_diverged():
-    """A step beyond RK4's stability limit for heave (ω·dt ≈ 5.6 > 2.8), released 1 m high:
+    """A step beyond the stability limit for heave (ω·dt ≈ 5.6 > 2.6), released 1 m high:
     the heave runs away — reported as diverged, never as survive or capsize."""
     _, body, pose, _ = box_case(kg=6.0)
     r = run(body, (pose.z_g + 1.0, pose.phi, pose.theta), Waves.calm(),

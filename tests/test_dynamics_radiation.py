@@ -256,9 +256,10 @@ def _interp_database(db, omega: float):
 
 
 def test_default_time_step_converges_in_an_irregular_beam_sea(barge):
-    """The default RK4 step (Settings, 0.1 s) against 0.05 and 0.025 s: JONSWAP Hs 3 m, Tp 9 s
-    beam seas, 120 components, radiation memory (fitted for each step: its poles are bounded
-    by RK4_MEMORY_RADIUS / dt), diffraction, 5 % critical roll damping, 300 s. Heave, roll and
+    """The default step (Settings, 0.1 s; Runge–Kutta–Nyström) against 0.05 and 0.025 s:
+    JONSWAP Hs 3 m, Tp 9 s beam seas, 120 components, radiation memory (fitted for each step:
+    its poles are bounded by RK4_MEMORY_RADIUS / dt), diffraction, 5 % critical roll damping,
+    300 s. Heave, roll and
     sway of the default step stay within 1 % of the 0.025-s run's range (measured below), and
     0.05 s closer still."""
     from shipstab_cli.dynamics.simulate import diffraction_forces

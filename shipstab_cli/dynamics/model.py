@@ -118,11 +118,12 @@ class RigidBody:
 
 
 DEFAULT_TIME_STEP = 0.1
-"""Default RK4 step, s full scale. Verified against 0.05 and 0.025 s: an irregular beam sea
-with radiation and diffraction (tests/test_dynamics_radiation.py: heave, roll, sway within
-7.5e-4 of their range) and a flooding transient (tests/test_flooding.py: floodwater within
-1e-7 of its mass); the must-show tests run at it. The memory poles are bounded for it
-(``retardation.RK4_MEMORY_RADIUS``)."""
+"""Default time step of the Runge–Kutta–Nyström scheme (:mod:`.kernel`), s full scale.
+Verified against 0.05 and 0.025 s: an irregular beam sea with radiation and diffraction
+(tests/test_dynamics_radiation.py: heave, roll, sway within 7.5e-4 of their range) and a
+flooding transient (tests/test_flooding.py: floodwater within 1e-7 of its mass); the must-show
+tests run at it. The memory poles are bounded for it (``retardation.RK4_MEMORY_RADIUS``: the
+memory states take the RK4 weights)."""
 
 
 @dataclass
