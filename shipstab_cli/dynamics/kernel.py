@@ -62,7 +62,7 @@ The memory states and the floodwater keep RK4's stability region (the bound of
 How the time loop keeps this cheap (issue 4; design §8):
 
 * The s grid is fixed to the earth, s_j = j·ds (j integer), so a table depends on the time
-  alone: RK4 evaluates stages 2 and 3 at the same t + dt/2 and stage 4 at the next step's t,
+  alone: the step evaluates stages 2 and 3 at the same t + dt/2 and stage 4 at the next t,
   and two cached tables (:func:`_update_table`) serve the four stages — per step two tables
   of the rows under the hull, extended by the few rows a later stage's pose needs. (The grid
   used to start at the hull's smallest s in each stage; the linear-interpolation error, at
