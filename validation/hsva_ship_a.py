@@ -53,18 +53,25 @@ NOTES: list[str] = [
     "",
     "Reading (Version A, Tp 8 s):",
     "",
-    "- **Draft trend: seen in direction.** The limiting intact GM rises with the draft: 5.87 m "
-    "at 5.9 m, 6.98 m at 6.2 m (logistic, intervals apart; MSC.141: last pass 6.29 and 7.43 m), "
-    "and at 6.4 m no tested GM passes (3/10 capsizes even at GM 8.83 m, KG 6.25 m). Limiting "
-    "damaged GM 3.85 → 5.14 m → above 7.1 m. The seed's 'drastically' cannot be checked in "
-    "numbers (its Table 3 is lost); here +0.3 m of draft costs +1.1 m of GM between 5.9 and "
-    "6.2 m, and from 6.2 to 6.4 m more than +1.4 m.",
-    "- **What disagrees / is weak: 6.4 m.** p(capsize) is 0.1-0.7 over the whole KG grid "
-    "(GM 7.58-8.83 m) with no trend in KG, so the logistic p = 0.5 (KG 7.30 m, GM 7.78 m) is "
+    "- **Draft trend: seen in direction.** The limiting intact GM rises with the draft: 5.83 m "
+    "at 5.9 m, 6.70 m at 6.2 m (logistic, intervals apart), and at 6.4 m no tested GM passes "
+    "(2/10 capsizes even at GM 8.83 m, KG 6.25 m). Limiting damaged GM 3.81 → 4.87 m → above "
+    "7.1 m. The seed's 'drastically' cannot be checked in numbers (its Table 3 is lost); here "
+    "+0.3 m of draft costs +0.9 m of GM between 5.9 and 6.2 m, and from 6.2 to 6.4 m more than "
+    "+2.1 m.",
+    "- **MSC.141 reading at 6.2 m: no pass, on one run in ten.** KG 7.50 and 7.75 m have one "
+    "capsize each, both late lolls to the lee (undamaged) side (20° mean heel at 1489 s, 30° "
+    "roll at 1774 s); their survivors loll up to 17-18° to the lee, close to the 20° "
+    "mean-heel criterion, while KG 8.00 and 8.25 m have 0/10. In the same sweep before the "
+    "Nyström time step (2026-12-18: the realisations differ in detail, not in statistics) these "
+    "cells had 0/10 with survivors up to 19.5°, and the reading was last pass 7.43 m. The "
+    "logistic limit is the robust figure; the '0 in 10' reading turns on a single sea here.",
+    "- **What disagrees / is weak: 6.4 m.** p(capsize) is 0.2-0.8 over the whole KG grid "
+    "(GM 7.58-8.83 m) with no trend in KG, so the logistic p = 0.5 (KG 6.48 m, GM 8.60 m) is "
     "meaningless (its interval is unbounded) and the table shows it only for completeness. At "
     "this draft (residual freeboard 0.56 m, the damaged ship trimmed 0.7° by the bow) the ship "
-    "holds 10-13 kt of floodwater, 24 of 25 capsizes go to the lee (undamaged) side after a "
-    "slow loll (median 1534 s), half of them by the 20° mean-heel criterion. More GM also brings "
+    "holds 9-13 kt of floodwater, 32 of 33 capsizes go to the lee side after a slow loll "
+    "(median 1478 s), 13 of them by the 20° mean-heel criterion. More GM also brings "
     "the damaged roll period down toward the 8-s sea (about 12.3 s at GM_d 4.1 m, 10.7 s at "
     "5.35 m), which may be why extra GM buys nothing there; a KG grid further down (GM > 9 m) "
     "was not run.",
@@ -75,25 +82,26 @@ NOTES: list[str] = [
     "model: quasi-static deck water (flat surface over the whole 29 m × 137 m deck, no "
     "sloshing, the centre trunk left out), full-breadth symmetric rooms, the assumed hull and "
     "bilge keels.",
-    "- **Capsize process: seen in shape, faster.** At 5.9/6.2 m the capsizes follow a slow "
-    "build-up of deck water and go to the damaged side (median 842 / 958 s, range 350-1780 s; "
-    "the seed's simulations: slow growth to about 2200 s, then a runaway past about 12° of "
-    "heel). Survivors at 6.2 m end with 5.7-7.9 kt of floodwater (rooms about 2.9 kt, the rest "
-    "on deck); at KG 7.5-8.0 m they loll 8-14° to the lee side, which lifts the opening.",
+    "- **Capsize process: seen in shape, faster.** At 5.9/6.2 m the capsizes at the higher KGs "
+    "follow a slow build-up of deck water and go to the damaged side (median 855 / 958 s, range "
+    "349-1774 s; the seed's simulations: slow growth to about 2200 s, then a runaway past about "
+    "12° of heel). Survivors at 6.2 m end with 5.0-9.3 kt of floodwater (half of them 6.3-7.7 "
+    "kt; rooms about 2.9 kt, the rest on deck); at KG 7.5-8.0 m they loll up to 17-18° to the "
+    "lee side, which lifts the opening.",
     "",
     "Deck bulkheads (Version E, 6.2 m):",
     "",
     "- **Seen, and resolved.** With the deck split at frames 40 and 137 the limiting KG rises "
-    "from 8.45 to 10.50 m: intact GM 4.93 m instead of 6.98 m (−2.05 m), damaged GM 3.10 m "
-    "instead of 5.14 m (MSC.141: last pass GM 5.18 m against 7.43 m). A first Version E sweep "
-    "over KG 9.00-10.25 m (GM 6.43-5.18 m) had 0 capsizes in 60 runs (kept in "
-    "`validation/out/hsva_ship_a/t62_e_first_grid/`); the grid in the case file "
-    "(10.00-11.25 m) was then moved up, and its 10.00 and 10.25 m cells repeat the 0/10. The "
-    "transition is sharp (10.25 m: 0/10, 10.50 m: 8/10, 10.75 m: 10/10) and the capsizes fast "
-    "(median 340 s): with only the middle 72.75 m of the deck open, the survivors of the first "
-    "sweep end with 1.1-1.5 kt of deck water (4.0-4.4 kt in all), and below the limit the ship "
-    "goes over within minutes instead of after a slow build-up. The seed's 'transverse better "
-    "than longitudinal' (Version F) was not modelled.",
+    "from 8.73 to 10.50 m: intact GM 4.93 m instead of 6.70 m (−1.77 m), damaged GM 3.10 m "
+    "instead of 4.87 m (MSC.141: last pass GM 5.18 m; Version A has none at 6.2 m). A first "
+    "Version E sweep over KG 9.00-10.25 m (GM 6.43-5.18 m), run before the Nyström time step, "
+    "had 0 capsizes in 60 runs (kept in `validation/out/hsva_ship_a/t62_e_first_grid/`); the "
+    "grid in the case file (10.00-11.25 m) was then moved up, and its 10.00 and 10.25 m cells "
+    "repeat the 0/10. The transition is sharp (10.25 m: 0/10, 10.50 m: 7/10, 10.75 m: 10/10) "
+    "and the capsizes fast (median 337 s): with only the middle 72.75 m of the deck open, the "
+    "survivors of the first sweep end with 1.1-1.5 kt of deck water (4.0-4.4 kt in all), and "
+    "below the limit the ship goes over within minutes instead of after a slow build-up. The "
+    "seed's 'transverse better than longitudinal' (Version F) was not modelled.",
     "",
     "Not run (budget): Tp 12 s, damage D11+12, Version F, 50-min runs. Every variant uses "
     "the same model, preset and sea realisations; no input was tuned to a result.",
