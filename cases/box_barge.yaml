@@ -24,5 +24,5 @@ seaway:
   tp: 4*sqrt(hs)
 simulation:
   duration: 1800
-  time_step: 0.1              # s (RK4; verified against 0.05 and 0.025 s in the tests)
+  time_step: 0.1              # s (Runge–Kutta–Nyström; verified against 0.05 and 0.025 s in the tests)
   realisations: 10

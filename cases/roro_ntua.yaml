@@ -71,7 +71,7 @@ hydrodynamics:
 simulation:
   start: damaged-equilibrium
   duration: 1800
-  time_step: 0.1              # s (RK4; verified against 0.05 and 0.025 s in the tests)
+  time_step: 0.1              # s (Runge–Kutta–Nyström; verified against 0.05 and 0.025 s in the tests)
   ramp: 30
   realisations: 10
   capsize: {roll: 30, mean_heel: 20, mean_heel_window: 180}

@@ -207,15 +207,17 @@ def _pole_rate(a: np.ndarray) -> float:
 
 
 def _check_memory_step(rad: Radiation, dt: float) -> None:
-    """Refuse a memory model that RK4 at step dt cannot integrate: an eigenvalue λ of the
-    state-space A with λ·dt outside the scheme's stability half-disc (radius 2.61) would grow
-    without bound. Fit the memory for the step (``radiation_from_database(db, dt)``)."""
+    """Refuse a memory model that the time step dt cannot integrate (the memory states take
+    the RK4 weights of the Nyström step, :mod:`.kernel`): an eigenvalue λ of the state-space A
+    with λ·dt outside RK4's stability half-disc (radius 2.61) would grow without bound. Fit
+    the memory for the step (``radiation_from_database(db, dt)``)."""
     if rad.a.size == 0:
         return
     rate = _pole_rate(rad.a)
     if rate * dt > 2.61:
         raise ValueError(
-            f"radiation memory has a pole of {rate:.1f} rad/s: RK4 at time_step {dt:g} s is "
+            f"radiation memory has a pole of {rate:.1f} rad/s: the memory states (RK4 weights)"
+            f" at time_step {dt:g} s are "
             f"stable only below {2.61 / dt:.1f} rad/s; fit it with "
             f"radiation_from_database(db, time_step={dt:g})")
 
