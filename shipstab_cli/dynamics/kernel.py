@@ -1644,6 +1644,21 @@ def _nu_from_qdot(y: np.ndarray, qdot: np.ndarray, rot: np.ndarray) -> None:
     y[11] = -thd * sf + psid * cf * ct
 
 
+@nb.njit(cache=True, inline="always")
+def _stage_state(y, ytmp, qv, vs, a, kz, c, cq, move, rot) -> None:
+    """The state of a Nyström stage into ytmp from the step's start y (module docstring):
+    q̇ = qv + c a, z = y[12:] + c kz[12:] and, if ``move``, q = y[0:6] + c qv + cq a (else
+    ytmp keeps the previous stage's q); ν from q̇ (:func:`_nu_from_qdot`, rot (3, 3)
+    scratch)."""
+    for i in range(6):
+        if move:
+            ytmp[i] = y[i] + c * qv[i] + cq * a[i]
+        vs[i] = qv[i] + c * a[i]
+    for i in range(12, y.shape[0]):
+        ytmp[i] = y[i] + c * kz[i]
+    _nu_from_qdot(ytmp, vs, rot)
+
+
 @nb.njit(cache=True)
 def simulate(
     par, y0, verts_b, faces, m0, inertia, omega, k, phase, depth_amp_t, z_levels,
@@ -1741,26 +1756,13 @@ def simulate(
         # state z = y[12:]: stages 2 and 3 share (t + dt/2, q), hence the hull forces
         for i in range(6):
             qv[i] = k1[i]
-            ytmp[i] = y[i] + hh * qv[i] + h2 * a1[i]
-            vs[i] = qv[i] + hh * a1[i]
-        for i in range(12, n):
-            ytmp[i] = y[i] + hh * k1[i]
-        _nu_from_qdot(ytmp, vs, rtmp)
+        _stage_state(y, ytmp, qv, vs, a1, k1, hh, h2, True, rtmp)
         _rhs(t_half, ytmp, k2, par, verts_b, m0, inertia, omega, k, phase, amp,
              z_levels, diff_re, diff_im, rad_a, rad_b, rad_c, flood, work, has_diff, a2, False)
-        for i in range(6):
-            vs[i] = qv[i] + hh * a2[i]
-        for i in range(12, n):
-            ytmp[i] = y[i] + hh * k2[i]
-        _nu_from_qdot(ytmp, vs, rtmp)
+        _stage_state(y, ytmp, qv, vs, a2, k2, hh, 0.0, False, rtmp)
         _rhs(t_half, ytmp, k3, par, verts_b, m0, inertia, omega, k, phase, amp,
              z_levels, diff_re, diff_im, rad_a, rad_b, rad_c, flood, work, has_diff, a3, True)
-        for i in range(6):
-            ytmp[i] = y[i] + dt * qv[i] + 0.5 * dt * dt * a3[i]
-            vs[i] = qv[i] + dt * a3[i]
-        for i in range(12, n):
-            ytmp[i] = y[i] + dt * k3[i]
-        _nu_from_qdot(ytmp, vs, rtmp)
+        _stage_state(y, ytmp, qv, vs, a3, k3, dt, 0.5 * dt * dt, True, rtmp)
         _rhs(t_next, ytmp, k4, par, verts_b, m0, inertia, omega, k, phase, amp,
              z_levels, diff_re, diff_im, rad_a, rad_b, rad_c, flood, work, has_diff, a4, False)
         for i in range(6):
