@@ -1361,7 +1361,8 @@ def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, rad_a
     if par[P_CAPTIVE] != 0.0:
         for i in range(12):
             dy[i] = 0.0
-            qdd[i % 6] = 0.0
+        for i in range(6):
+            qdd[i] = 0.0
         return
     # kinematics
     dy[0] = xd
