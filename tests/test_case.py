@@ -473,9 +473,9 @@ def test_duplicate_yaml_key(tmp_path: Path) -> None:
 def test_yaml_syntax_error(tmp_path: Path) -> None:
     path = write(tmp_path, MINIMAL.replace("kg: 7.0", "kg: [7.0, 8.0"))
     (issue,) = errors_of(path).issues
-    assert issue.path == "" and issue.line is not None
+    assert issue.path == "" and issue.line is not None and issue.column is not None
     assert issue.message.startswith("YAML syntax error")
-    assert str(issue).startswith(f"{path}:{issue.line}: YAML syntax error")
+    assert str(issue).startswith(f"{path}:{issue.line}:{issue.column}: YAML syntax error")
 
 
 def test_case_file_not_found_or_not_a_mapping(tmp_path: Path) -> None:
@@ -543,7 +543,7 @@ def test_case_issue_finds_the_line(tmp_path: Path) -> None:
     case = load_case(path)
     issue = case.issue("compartments[0]", "not inside the hull")
     assert issue == Issue(str(path), 10, "compartments[0]", "not inside the hull", "error")
-    assert str(issue) == f"{path}:10: compartments[0]: not inside the hull"
+    assert str(issue) == f"{path}:10: compartments[0] 'engine_room': not inside the hull"
     assert case.issue("compartments[1].box.x", "m").line == 11
     assert case.issue("loading.kg", "m").line == 7
     # falls back to the nearest parent that is in the file

@@ -146,14 +146,15 @@ def test_compartment_not_inside_the_hull(tmp_path):
     p = write_box(tmp_path, comp_y="[-10.0, 14.0]")
     r = run("validate", p)
     assert r.exit_code == 2
-    assert f"{p}:{line_of(p, 'name: mid')}: compartments[0]: not inside the hull" in r.output
+    assert f"{p}:{line_of(p, 'name: mid')}: compartments[0] 'mid': not inside the hull" in r.output
 
 
 def test_opening_that_cuts_no_compartment(tmp_path):
     p = write_box(tmp_path, x_centre=10.0)
     r = run("validate", p)
     assert r.exit_code == 2
-    assert f"{p}:{line_of(p, '- name: damage')}: openings[0]: cuts no compartment" in r.output
+    line = line_of(p, '- name: damage')
+    assert f"{p}:{line}: openings[0] 'damage': cuts no compartment" in r.output
 
 
 def _mesh_case(tmp_path: Path, mesh: TriMesh) -> Path:

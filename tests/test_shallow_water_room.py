@@ -290,12 +290,12 @@ def test_two_shallow_water_rooms_exchange_water_without_loss(tmp_path):
 
 
 BAD = [
-    ("{model: sloshing}", "compartments[0].floodwater.model", "must be one of"),
-    ("{model: shallow-water, cell_size: 0}", "compartments[0].floodwater.cell_size", "> 0"),
-    ("{model: shallow-water, cell_size: 50}", "compartments[0].floodwater.cell_size",
+    ("{model: sloshing}", "compartments[0] 'deck'.floodwater.model", "must be one of"),
+    ("{model: shallow-water, cell_size: 0}", "compartments[0] 'deck'.floodwater.cell_size", "> 0"),
+    ("{model: shallow-water, cell_size: 50}", "compartments[0] 'deck'.floodwater.cell_size",
      "larger than the room"),
-    ("{model: shallow-water, friction: -1}", "compartments[0].floodwater.friction", ">= 0"),
-    ("{model: quasi-static, cell_size: 1.0}", "compartments[0].floodwater.cell_size",
+    ("{model: shallow-water, friction: -1}", "compartments[0] 'deck'.floodwater.friction", ">= 0"),
+    ("{model: quasi-static, cell_size: 1.0}", "compartments[0] 'deck'.floodwater.cell_size",
      "only used with model: shallow-water"),
 ]
 

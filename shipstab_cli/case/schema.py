@@ -39,7 +39,7 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from .errors import Issue, Loc, line_of, parse_path
+from .errors import Issue, Loc, line_of, named_path, parse_path
 from .expr import Expression, ExpressionError, parse_expression
 
 __all__ = [
@@ -1233,10 +1233,13 @@ class Case(_Section):
         return line_of(self._lines, parse_path(path))
 
     def issue(self, path: str, message: str, severity: str = "error") -> Issue:
-        """An :class:`Issue` for ``path`` (e.g. ``"compartments[1].box.x"``) with its line."""
+        """An :class:`Issue` for ``path`` (e.g. ``"compartments[1].box.x"``) with its line;
+        printed with the names of named list items (``compartments[1] 'aux'.box.x``)."""
         if severity not in ("error", "warning"):
             raise ValueError(f"severity must be 'error' or 'warning' (got {severity!r})")
-        return Issue(self._file, self.line_of(path), path, message, severity)
+        shown = named_path(parse_path(path), self)
+        return Issue(self._file, self.line_of(path), path, message, severity,
+                     display_path=shown)
 
     def _attach(self, *, file: str, source_path: Path, sha256: str, lines: dict[Loc, int]) -> None:
         """Record where the case came from (used by the loader)."""

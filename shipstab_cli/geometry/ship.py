@@ -5,7 +5,9 @@
 Problems that only geometry can reveal — a displacement the hull cannot float, a compartment not
 inside the hull, an opening that cuts no compartment, a mesh that is not closed, KG values with
 negative intact GM — are reported as :class:`~shipstab_cli.case.Issue` with the YAML path and
-line of the input that causes them; errors are raised together as one
+line of the input that causes them (:meth:`Case.issue <shipstab_cli.case.Case.issue>` prints a
+named compartment or opening with its name: ``openings[0] 'hole': cuts no compartment``, so the
+messages here need not repeat it); errors are raised together as one
 :class:`~shipstab_cli.case.CaseError`.
 """
 
@@ -259,16 +261,16 @@ def build_ship(case: Case) -> tuple[Ship, list[Issue]]:
             if fw.cell_size is not None and fw.cell_size > min(ext[0], ext[1]):
                 errors.append(case.issue(
                     f"compartments[{i}].floodwater.cell_size",
-                    f"compartment {c.name!r}: cell_size {fw.cell_size:g} m is larger than the "
-                    f"room ({ext[0]:.3g} x {ext[1]:.3g} m in plan)"))
+                    f"cell_size {fw.cell_size:g} m is larger than the room "
+                    f"({ext[0]:.3g} x {ext[1]:.3g} m in plan)"))
                 continue
             room_depth = vol / max(_plan_area(cm), 1e-12)
             if room_depth > 0.1 * max(ext[0], ext[1]):
                 warnings.append(case.issue(
                     f"compartments[{i}].floodwater.model",
-                    f"compartment {c.name!r}: {room_depth:.3g} m deep on average over a plan "
-                    f"{max(ext[0], ext[1]):.3g} m long (more than a tenth): shallow-water flow "
-                    "is a poor model of a deep room", severity="warning"))
+                    f"{room_depth:.3g} m deep on average over a plan {max(ext[0], ext[1]):.3g} "
+                    "m long (more than a tenth): shallow-water flow is a poor model of a deep "
+                    "room", severity="warning"))
         ship.compartments.append(Compartment(c.name, cm, c.permeability, fw.model,
                                              fw.cell_size, fw.friction))
 
