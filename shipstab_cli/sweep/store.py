@@ -3,7 +3,10 @@
 Layout of ``DIR``::
 
     sweep.json          manifest: shipstab version, case name and SHA-256, resolved settings
-                        and their hash, state (running | complete), counts
+                        and their hash, state (running | complete), counts. Strict JSON:
+                        non-finite numbers as the strings "inf", "-inf", "nan" (deep water
+                        is ``"water_depth": "inf"``, which the case schema reads back);
+                        manifests of older versions, with ``Infinity``, are still read
     parts/part-*.parquet  completed batches, written as they finish (temporary file + rename,
                         so a part file is whole or absent); removed once runs.parquet exists
     runs.parquet        every run, sorted by (kg_m, hs_m, tp_s, realisation)
@@ -31,7 +34,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..results.parquet_io import write_table_atomic
+from ..results.parquet_io import strict_json_dumps, write_table_atomic
 from ..results.schema import (
     RUN_COLUMNS,
     RUN_KEY,
@@ -87,7 +90,7 @@ class OutputDir:
         """The sweep this directory holds, or None if it holds no sweep results."""
         if self.manifest_path.is_file():
             try:
-                m = json.loads(self.manifest_path.read_text())
+                m = _load_manifest(self.manifest_path)
                 return Identity(m["case_name"], m["case_sha256"], m["settings_sha256"],
                                 str(self.manifest_path))
             except (OSError, ValueError, KeyError, TypeError):
@@ -176,12 +179,15 @@ class OutputDir:
             (self.path / name).unlink(missing_ok=True)
 
     def write_manifest(self, manifest: dict[str, Any]) -> None:
-        """Write ``sweep.json`` atomically."""
+        """Write ``sweep.json`` atomically, as strict JSON: non-finite floats become the
+        strings ``"inf"``, ``"-inf"``, ``"nan"`` (see
+        :func:`~shipstab_cli.results.parquet_io.strict_json_value`); ``manifest`` itself is
+        not changed."""
+        text = strict_json_dumps(manifest, indent=2, sort_keys=True) + "\n"
         fd, tmp = tempfile.mkstemp(dir=self.path, prefix=".sweep.json.", suffix=".tmp")
         try:
             with os.fdopen(fd, "w") as fh:
-                json.dump(manifest, fh, indent=2, sort_keys=True)
-                fh.write("\n")
+                fh.write(text)
             os.chmod(tmp, 0o644)
             os.replace(tmp, self.manifest_path)
         except BaseException:
@@ -189,11 +195,14 @@ class OutputDir:
             raise
 
     def read_manifest(self) -> dict[str, Any]:
-        """The manifest (empty if absent or unreadable)."""
+        """The manifest (empty if absent or unreadable), as stored: non-finite numbers are
+        the strings ``"inf"``/``"-inf"``/``"nan"`` (an older manifest's ``Infinity``/``NaN``
+        literals are read as floats)."""
         try:
-            return json.loads(self.manifest_path.read_text())
+            m = _load_manifest(self.manifest_path)
         except (OSError, ValueError):
             return {}
+        return m if isinstance(m, dict) else {}
 
     def write_part(self, rows: list[dict[str, Any]], metadata: dict[str, Any]) -> Path:
         """One batch's rows as a new part file (atomic)."""
@@ -226,6 +235,12 @@ class OutputDir:
     def remove_parts(self) -> None:
         """Drop the part files (once ``runs.parquet`` holds their rows)."""
         shutil.rmtree(self.parts, ignore_errors=True)
+
+
+def _load_manifest(path: Path) -> Any:
+    """``sweep.json`` parsed; ``Infinity``/``-Infinity``/``NaN`` (written by shipstab before
+    the manifest became strict JSON) are accepted as floats."""
+    return json.loads(path.read_text(), parse_constant=float)
 
 
 def sort_unique(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
