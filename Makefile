@@ -31,8 +31,9 @@ demo: $(STAMP)
 	$(BIN)/shipstab validate cases/roro_ntua.yaml
 	$(BIN)/shipstab hydrostatics cases/roro_ntua.yaml --kg 6.914
 	$(BIN)/shipstab hydrostatics cases/roro_ntua.yaml --kg 6.914 --damaged
-	$(BIN)/shipstab sweep cases/roro_ntua.yaml --preset quick -j 2 -o out/roro-quick --force
-	$(BIN)/shipstab plot out/roro-quick
+	$(BIN)/shipstab sweep cases/roro_ntua.yaml --preset demo -j 2 -o out/roro-demo --force
+	$(BIN)/shipstab plot out/roro-demo
+	$(BIN)/shipstab report out/roro-demo
 
 clean: clean-cache
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -154,17 +154,11 @@ def test_pierson_moskowitz_periods_closed_form() -> None:
     assert t_m10(m[-1], m[0]) == pytest.approx(t_1, rel=1e-12)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "references.md gives Tp/Tz = 1.2854 for JONSWAP γ 3.3 (σ 0.07/0.09); the exactly "
-        "integrated spectrum (0 … ∞, checked above by independent quad) gives 1.28634. The "
-        "quoted value is reproduced only with m2 cut near ω ≈ 20 rad/s; not widened."
-    ),
-)
 def test_jonswap_tp_over_tz_reference() -> None:
+    """references.md: JONSWAP γ 3.3 (σ 0.07/0.09), Tp/Tz = 1.2863 by exact integration of
+    m0/m2 over 0 < ω < ∞ (it once quoted 1.2854, a truncated-range value)."""
     m = moments("jonswap", HS, TP, 3.3, orders=(0, 2))
-    assert TP / t_m02(m[0], m[2]) == pytest.approx(1.2854, abs=0.0005)
+    assert TP / t_m02(m[0], m[2]) == pytest.approx(1.2863, abs=0.00005)
 
 
 def test_jonswap_tp_over_tz_exact_value() -> None:

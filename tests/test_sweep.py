@@ -112,7 +112,11 @@ def test_presets_found_and_merged(tmp_path):
     assert res14.simulation.time_step == case.simulation.time_step  # not in the preset
     assert res14.sha256 == case.sha256 and res14.source_path == case.source_path
     quick = apply_preset(case, load_preset("quick"))
-    assert quick.seaway.hs == (1.0, 2.5, 4.0) and quick.simulation.realisations == 3
+    # quick changes how long and how many, not the grid: the case's Hs, Tp and KG stay
+    assert quick.seaway.hs == case.seaway.hs and quick.simulation.realisations == 3
+    assert quick.loading.kg == case.loading.kg
+    assert quick.simulation.duration == 120
+    assert grid_changes(case, load_preset("quick")) == []
     # nested mappings merge key by key
     assert quick.simulation.capsize.mean_heel_window == 60
     assert quick.simulation.capsize.roll == case.simulation.capsize.roll

@@ -25,7 +25,7 @@ def _fail(message: str) -> NoReturn:
 
 
 @click.command()
-@click.argument("path", metavar="DIR|RUN.parquet")
+@click.argument("path", metavar="DIR|RUN.parquet|SEA.parquet")
 @click.option("-o", "--output", default=None, metavar="FILE",
               help="PNG file for a run's figure (default: RUN.png next to RUN.parquet).")
 def plot(path: str, output: str | None) -> None:
@@ -41,7 +41,15 @@ def plot(path: str, output: str | None) -> None:
     """
     import pyarrow.parquet as pq
 
-    from .figures import DECK_COLUMNS, plot_boundary, plot_cells, plot_deck, plot_run
+    from .figures import (
+        DECK_COLUMNS,
+        SEAWAY_COLUMNS,
+        plot_boundary,
+        plot_cells,
+        plot_deck,
+        plot_run,
+        plot_seaway,
+    )
     from .tables import ReportInputError
 
     p = Path(path)
@@ -62,6 +70,8 @@ def plot(path: str, output: str | None) -> None:
                 schema = None
             if schema is not None and all(c in schema.names for c in DECK_COLUMNS):
                 written = [plot_deck(p, output)]
+            elif schema is not None and set(schema.names) == set(SEAWAY_COLUMNS):
+                written = [plot_seaway(p, output)]
             else:
                 written = [plot_run(p, output)]
                 deck = (schema.metadata or {}).get(b"deck_snapshots") if schema else None

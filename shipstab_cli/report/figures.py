@@ -26,8 +26,17 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import MaxNLocator
 
 from .. import __version__
+from ..results.verdicts import (
+    FAIL,
+    NO_VERDICT,
+    PASS,
+    VERDICT_TEXT,
+    cell_verdict,
+    cell_verdicts,
+)
 from .tables import RunSeries, Sweep, finite, load_run, load_sweep
 
 __all__ = [
@@ -40,10 +49,15 @@ __all__ = [
     "plot_cells",
     "plot_gz",
     "plot_run",
+    "plot_seaway",
 ]
 
 DPI = 110
 CMAP = "viridis"
+MSC141_CAPSIZE_ROLL_DEG = 30.0
+"""MSC.141(76) §5.2 capsize roll (deg), drawn when a run's file does not state its own."""
+MSC141_CAPSIZE_HEEL_DEG = 20.0
+"""MSC.141(76) §5.2 capsize mean heel (deg)."""
 # (colour, line style, marker, band hatch) per boundary method, in order of appearance.
 BOUNDARY_STYLES: tuple[tuple[str, str, str, str], ...] = (
     ("#d62728", "-", "D", ""),
@@ -68,8 +82,20 @@ def _save(fig: Figure, out: Path) -> Path:
     return out
 
 
+def damage_text(openings: str) -> str:
+    """How titles name the damage: ``damage opening 'hole'`` (``openings 'a', 'b'``);
+    ``intact`` for none."""
+    names = [n.strip() for n in str(openings).split(",") if n.strip()]
+    if not names or names == ["none (intact)"] or names == ["none"]:
+        return "intact"
+    if names == ["unnamed"]:
+        return "damaged"
+    quoted = ", ".join(f"'{n}'" for n in names)
+    return f"damage opening{'s' if len(names) > 1 else ''} {quoted}"
+
+
 def _heading(sweep: Sweep) -> str:
-    return f"{sweep.case_name} — damage: {sweep.damage}"
+    return f"{sweep.case_name} — {damage_text(sweep.damage)}"
 
 
 def _fmt(x: Any, digits: int = 3) -> str:
@@ -108,6 +134,9 @@ def _envelopes(boundary: pd.DataFrame) -> list[_Envelope]:
                 kg[i] = lim[j]
                 lo[i] = float(r["kg_limit_low_m"].iloc[j])
                 hi[i] = float(r["kg_limit_high_m"].iloc[j])
+            elif len(r):  # no limit: keep its open interval, which says on which side it lies
+                lo[i] = float(r["kg_limit_low_m"].astype(float).min())
+                hi[i] = float(r["kg_limit_high_m"].astype(float).max())
         out.append(_Envelope(str(method), hs_values, kg, lo, hi, several))
     return out
 
@@ -154,34 +183,50 @@ def _padded(values: np.ndarray, frac: float = 0.5) -> tuple[float, float]:
 def _draw_boundaries(ax: Axes, sweep: Sweep, handles: list, *, with_band: bool = True,
                      markersize: float = 6.0) -> None:
     """Draw every method's limiting KG (line) and interval (band); append legend handles."""
-    cells = sweep.cells
     for i, env in enumerate(_envelopes(sweep.boundary)):
         colour, ls, marker, hatch = BOUNDARY_STYLES[i % len(BOUNDARY_STYLES)]
         label = f"limiting KG ({env.method}" + (", lowest over Tp)" if env.several_tp else ")")
+        # the first method's markers filled, the others hollow: the MSC.141 limit sits on a
+        # cell, whose marker must stay visible
+        face = colour if i == 0 else "none"
         ax.plot(env.hs, env.kg, color=colour, linestyle=ls, linewidth=2.2, marker=marker,
-                markersize=markersize, markerfacecolor=colour, markeredgecolor=colour, zorder=5)
+                markersize=markersize * (1.0 if i == 0 else 1.9), markerfacecolor=face,
+                markeredgecolor=colour, markeredgewidth=1.0 if i == 0 else 1.8, zorder=5)
         handles.append(Line2D([], [], color=colour, linestyle=ls, linewidth=2.2, marker=marker,
-                              markersize=6, label=label))
+                              markersize=6 if i == 0 else 9, markerfacecolor=face,
+                              markeredgewidth=1.0 if i == 0 else 1.8, label=label))
         band = np.isfinite(env.low) & np.isfinite(env.high)
         if with_band and band.any():
             ax.fill_between(env.hs, env.low, env.high, where=band, color=colour, alpha=0.18,
                             linewidth=0, hatch=hatch or None, edgecolor=colour if hatch else None,
                             zorder=2)
+            what = ("95 % interval" if env.method == "logistic" else
+                    "from the last KG passing to the next tested" if env.method == "msc141"
+                    else "interval")
             handles.append(Patch(facecolor=colour, alpha=0.18, hatch=hatch or None,
                                  edgecolor=colour if hatch else "none",
-                                 label=f"95 % interval ({env.method})"))
-        # A limit outside the KG grid: caret at the edge, if the cells say which side.
+                                 label=f"{what} ({env.method})"))
+        # A limit outside the KG grid: a caret at the edge on its side, from its open interval
+        # (+inf above: every KG tested survives / passes; -inf below: none does).
         y0, y1 = ax.get_ylim()
-        for hs, kg in zip(env.hs, env.kg, strict=True):
+        above = below = False
+        for hs, kg, lo, hi in zip(env.hs, env.kg, env.low, env.high, strict=True):
             if math.isfinite(kg):
                 continue
-            p = cells.loc[cells["hs_m"].astype(float) == hs, "p_capsize"].astype(float)
-            if len(p) and (p == 0).all():
+            if math.isinf(hi) and hi > 0 and not (math.isinf(lo) and lo < 0):
                 ax.plot([hs], [y1], marker="^", color=colour, markerfacecolor="none",
-                        markersize=9, clip_on=False, zorder=5)
-            elif len(p) and (p == 1).all():
+                        markersize=10, markeredgewidth=1.6, clip_on=False, zorder=5)
+                above = True
+            elif math.isinf(lo) and lo < 0 and not (math.isinf(hi) and hi > 0):
                 ax.plot([hs], [y0], marker="v", color=colour, markerfacecolor="none",
-                        markersize=9, clip_on=False, zorder=5)
+                        markersize=10, markeredgewidth=1.6, clip_on=False, zorder=5)
+                below = True
+        for flag, marker, where in ((above, "^", "above"), (below, "v", "below")):
+            if flag:
+                handles.append(Line2D([], [], linestyle="none", marker=marker, color=colour,
+                                      markerfacecolor="none", markersize=9,
+                                      markeredgewidth=1.6,
+                                      label=f"limit ({env.method}) {where} the KG grid"))
 
 
 def _sweep_limits(sweep: Sweep, xlim: tuple[float, float] | None,
@@ -202,8 +247,10 @@ def plot_boundary(directory: str | Path, out: str | Path | None = None, *,
 
     Limiting KG against Hs for every boundary ``method`` (line, with its interval as a band;
     where a Hs has several Tp, the lowest limit), intact GM on the right-hand axis, and every
-    (KG, Hs, Tp) cell as a marker coloured by p(capsize): a circle if it passes MSC.141 (no
-    capsize in ≥ 10 runs), a cross if it fails. Cells of several Tp at one Hs are spread a
+    (KG, Hs, Tp) cell as a marker coloured by p(capsize), its shape the cell's MSC.141
+    verdict (:mod:`~shipstab_cli.results.verdicts`): a circle if it passes (no capsize in
+    ≥ 10 runs), a cross if it fails (a capsize), a square when it has no verdict (no capsize
+    in fewer than 10 runs). Cells of several Tp at one Hs are spread a
     little sideways. ``xlim`` (Hs, m) and ``ylim`` (KG, m) fix the axis ranges.
     Returns the path written.
     """
@@ -234,15 +281,17 @@ def plot_boundary(directory: str | Path, out: str | Path | None = None, *,
                 offsets = np.linspace(-0.15, 0.15, tps.size) * step
                 for t, o in zip(tps, offsets, strict=True):
                     dx[at & (tp == t)] = o
-        passes = cells["passes_msc141"].to_numpy(bool)
-        for mask, marker, label in ((passes, "o", "cell passes MSC.141 (no capsize, ≥ 10 runs)"),
-                                    (~passes, "X", "cell fails MSC.141")):
+        verdict = cell_verdicts(cells["n_runs"], cells["n_capsize"])
+        for v, marker in ((PASS, "o"), (FAIL, "X"), (NO_VERDICT, "s")):
+            mask = verdict == v
             if mask.any():
                 ax.scatter(hs[mask] + dx[mask], cells["kg_m"].to_numpy(float)[mask],
                            c=cells["p_capsize"].to_numpy(float)[mask], cmap=CMAP, norm=norm,
-                           marker=marker, s=70, edgecolors="0.15", linewidths=0.7, zorder=3)
-            handles.append(Line2D([], [], linestyle="none", marker=marker, markersize=8,
-                                  markerfacecolor="0.6", markeredgecolor="0.15", label=label))
+                           marker=marker, s=70 if marker != "s" else 55, edgecolors="0.15",
+                           linewidths=0.7, zorder=3)
+                handles.append(Line2D([], [], linestyle="none", marker=marker, markersize=8,
+                                      markerfacecolor="0.6", markeredgecolor="0.15",
+                                      label=f"cell: {VERDICT_TEXT[v]}"))
     _draw_boundaries(ax, sweep, handles)
     if not len(sweep.boundary):
         ax.text(0.5, 0.5, "no boundary in boundary.parquet", transform=ax.transAxes,
@@ -282,8 +331,9 @@ def _edges(values: np.ndarray) -> np.ndarray:
 def plot_cells(directory: str | Path, out: str | Path | None = None) -> Path:
     """Heat map of p(capsize) over KG × Hs; write ``cells.png`` (or ``out``).
 
-    Each tile is labelled with capsizes/runs and "fail" where MSC.141 fails; where a (KG, Hs)
-    has several Tp, the tile shows the highest p(capsize) of them. The boundary lines are drawn
+    Each tile is labelled with capsizes/runs and its MSC.141 verdict (pass, fail, no verdict;
+    :mod:`~shipstab_cli.results.verdicts`); where a (KG, Hs) has several Tp, the tile shows
+    the highest p(capsize) of them. The boundary lines are drawn
     over the tiles. Returns the path written.
     """
     sweep = load_sweep(directory)
@@ -309,8 +359,8 @@ def plot_cells(directory: str | Path, out: str | Path | None = None) -> Path:
         for _, r in worst.iterrows():
             p = float(r["p_capsize"])
             text = f"{int(r['n_capsize'])}/{int(r['n_runs'])}"
-            if not bool(r["passes_msc141"]):
-                text += "\nfail"
+            v = cell_verdict(int(r["n_runs"]), int(r["n_capsize"]))
+            text += "\n" + ("no verdict" if v == NO_VERDICT else v)
             ax.text(float(r["hs_m"]), float(r["kg_m"]), text, ha="center", va="center",
                     fontsize=7.5, color="white" if p < 0.55 else "black", zorder=4)
         ax.set_xlim(_edges(hs_v)[0], _edges(hs_v)[-1])
@@ -327,8 +377,8 @@ def plot_cells(directory: str | Path, out: str | Path | None = None) -> Path:
     cbar = fig.colorbar(_mappable(norm), ax=ax, pad=0.02, fraction=0.05)
     cbar.set_label("p(capsize) (–)")
     note = " (highest over Tp)" if several_tp else ""
-    ax.set_title(f"{_heading(sweep)}\np(capsize) over KG × Hs{note}; labels: capsizes/runs",
-                 fontsize=11)
+    ax.set_title(f"{_heading(sweep)}\np(capsize) over KG × Hs{note}; labels: capsizes/runs, "
+                 "MSC.141 verdict", fontsize=11)
     if handles:
         fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=8.5,
                    frameon=False)
@@ -371,6 +421,7 @@ def plot_capsize_times(directory: str | Path, out: str | Path | None = None) -> 
         ax.text(0.5, 0.5, f"no capsize in {len(runs)} runs", transform=ax.transAxes,
                 ha="center", va="center", color="0.3")
     ax.set_xlim(0.0, t_end)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # whole runs only
     ax.set_xlabel("time to capsize (s)")
     ax.set_ylabel("number of runs (–)")
     ax.grid(True, axis="y", color="0.88", linewidth=0.6)
@@ -382,6 +433,46 @@ def plot_capsize_times(directory: str | Path, out: str | Path | None = None) -> 
 
 # ---------------------------------------------------------------------------------------------
 # run time series
+
+
+SEAWAY_COLUMNS = ("t_s", "eta_m")
+"""Columns of a ``shipstab seaway`` file (the wave elevation at the ship's origin)."""
+
+
+def plot_seaway(parquet: str | Path, out: str | Path | None = None) -> Path:
+    """The wave elevation of a ``shipstab seaway`` file against time, with ±Hs/2 and the
+    record's own Hs = 4 std(η); writes ``out`` (default: the file's name with ``.png``)."""
+    from .tables import read_table as _read
+
+    p = Path(parquet)
+    data, meta = _read(p, SEAWAY_COLUMNS, "seaway record")
+    target = Path(out) if out is not None else p.with_suffix(".png")
+    s = meta.get("settings") if isinstance(meta.get("settings"), dict) else {}
+    t = data["t_s"].to_numpy(float)
+    eta = data["eta_m"].to_numpy(float)
+    fig = _new_figure(9.0, 3.6)
+    ax = fig.add_subplot()
+    ax.plot(t, eta, color="black", linewidth=0.7, label="η at the ship's origin")
+    hs_rec = 4.0 * float(np.std(eta)) if eta.size else math.nan
+    if finite(s.get("hs_m")):
+        for sign in (1.0, -1.0):
+            ax.axhline(sign * float(s["hs_m"]) / 2.0, color="#1f77b4", linestyle="--",
+                       linewidth=0.9, label="± Hs/2 (target)" if sign > 0 else None)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("wave elevation η (m)")
+    ax.grid(True, color="0.9", linewidth=0.6)
+    if t.size:
+        ax.set_xlim(float(t[0]), float(t[-1]))
+    ax.legend(fontsize=8, loc="upper right")
+    parts = [f"{s.get('spectrum', 'sea')}"]
+    for key, name, unit in (("hs_m", "Hs", " m"), ("tp_s", "Tp", " s")):
+        if finite(s.get(key)):
+            parts.append(f"{name} {float(s[key]):.4g}{unit}")
+    if "realisation" in s:
+        parts.append(f"realisation {s['realisation']}")
+    ax.set_title(f"{s.get('case', p.stem)} — " + ", ".join(parts)
+                 + f"\nrecord: 4 std(η) = {hs_rec:.3f} m", fontsize=11)
+    return _save(fig, target)
 
 
 def plot_run(parquet: str | Path, out: str | Path | None = None) -> Path:
@@ -398,7 +489,7 @@ def plot_run(parquet: str | Path, out: str | Path | None = None) -> Path:
     t = d["t_s"].to_numpy(float)
     panels: list[tuple[str, list[tuple[str, str]]]] = [("roll (deg)", [("roll_deg", "roll")])]
     if "z_m" in d:
-        panels.append(("heave z (m)", [("z_m", "heave")]))
+        panels.append(("heave: z of G (m)", [("z_m", "G above the calm surface")]))
     if "pitch_deg" in d:
         panels.append(("pitch (deg)", [("pitch_deg", "pitch")]))
     if "wave_m" in d:
@@ -411,7 +502,18 @@ def plot_run(parquet: str | Path, out: str | Path | None = None) -> Path:
     s = run.settings
     t_cap = s.get("time_to_capsize_s")
     capsized = s.get("outcome") == "capsize" and finite(t_cap)
+    crit = run.metadata.get("capsize") if isinstance(run.metadata.get("capsize"), dict) else {}
+    roll_limit = float(crit.get("roll_deg", MSC141_CAPSIZE_ROLL_DEG))
+    heel_limit = float(crit.get("mean_heel_deg", MSC141_CAPSIZE_HEEL_DEG))
     for ax, (ylabel, series) in zip(axes, panels, strict=True):
+        if ylabel.startswith("roll"):
+            for sign in (1.0, -1.0):
+                ax.axhline(sign * roll_limit, color="#d62728", linestyle=":", linewidth=1.0)
+                ax.axhline(sign * heel_limit, color="0.45", linestyle=":", linewidth=0.8)
+            ax.annotate(f"capsize: |roll| > {roll_limit:g}° (dotted red), mean heel > "
+                        f"{heel_limit:g}° (grey)", xy=(0.0, 1.0), xycoords="axes fraction",
+                        xytext=(4, -4), textcoords="offset points", ha="left", va="top",
+                        fontsize=7.5, color="0.25")
         for k, (col, label) in enumerate(series):
             ax.plot(t, d[col].to_numpy(float), color="black" if k == 0 else f"0.{3 + k % 5}",
                     linestyle=_LINESTYLES[k % len(_LINESTYLES)], linewidth=0.9, label=label)
@@ -501,7 +603,7 @@ def _run_title(run: RunSeries) -> str:
     outcome = s.get("outcome", "outcome unknown")
     if outcome == "capsize" and s.get("capsize_mode"):
         outcome = f"capsize ({s['capsize_mode']})"
-    return f"{case} — damage: {damage}\n" + ", ".join(parts) + f": {outcome}"
+    return f"{case} — {damage_text(damage)}\n" + ", ".join(parts) + f": {outcome}"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -572,8 +674,8 @@ def _damage_label(ship: Any) -> str:
     shell = [o.name for o in getattr(ship, "openings", []) if getattr(o, "side", None)]
     rooms = [c.name for c in ship.flooded_compartments()]
     if not rooms:
-        return "none"
-    return f"{', '.join(shell) or 'opening'} ({', '.join(rooms)} open)"
+        return "intact"
+    return f"{damage_text(', '.join(shell) or 'unnamed')} ({', '.join(rooms)} open)"
 
 
 def _deg(x: float) -> str:
@@ -680,7 +782,7 @@ def plot_gz(ship: Any, kg: float, path: str | Path, *,
     ax.legend(fontsize=8.5, loc="upper right")
     if note:
         ax.text(0.01, 0.02, note, transform=ax.transAxes, fontsize=8, color="0.3")
-    head = title or f"{ship.name} — damage: {_damage_label(ship)}"
+    head = title or f"{ship.name} — {_damage_label(ship)}"
     fig.suptitle(f"{head}\nGZ curves at KG {kg:g} m (constant displacement, free trim)",
                  fontsize=11)
     return _save(fig, target)

@@ -26,7 +26,24 @@ import numpy as np
 import pandas as pd
 
 from .. import __version__
-from .figures import gz_particulars, plot_boundary, plot_capsize_times, plot_cells, plot_gz
+from ..results.verdicts import (
+    FAIL,
+    NO_VERDICT,
+    PASS,
+    STATUS_TEXT,
+    VERDICT_TEXT,
+    cell_verdict,
+    cell_verdicts,
+    format_interval,
+)
+from .figures import (
+    damage_text,
+    gz_particulars,
+    plot_boundary,
+    plot_capsize_times,
+    plot_cells,
+    plot_gz,
+)
 from .tables import ReportInputError, Sweep, finite, load_sweep
 
 __all__ = ["write_report"]
@@ -247,9 +264,12 @@ def _summary(doc: _Doc, sweep: Sweep, case: Any, ship: Any) -> None:
         f"{int(counts.get(k, 0))} {k}" for k in ("capsize", "survive", "diverged"))])
     if "duration_s" in runs and len(runs):
         rows.append(["run length", f"up to {float(runs['duration_s'].max()):g} s"])
-    passes = cells["passes_msc141"].astype(bool)
-    rows.append(["MSC.141 (no capsize in ≥ 10 runs)",
-                 f"{int(passes.sum())} of {len(cells)} cells pass"])
+    verdict = cell_verdicts(cells["n_runs"], cells["n_capsize"]) if len(cells) else \
+        np.array([], dtype=str)
+    counts_v = {v: int(np.sum(verdict == v)) for v in (PASS, FAIL, NO_VERDICT)}
+    rows.append(["MSC.141 verdicts (no capsize in ≥ 10 runs)",
+                 f"{len(cells)} cells: {counts_v[PASS]} pass, {counts_v[FAIL]} fail, "
+                 f"{counts_v[NO_VERDICT]} {NO_VERDICT}"])
     doc.add(_Heading("Case summary"), _Table(["item", "value"], rows, numeric=False))
 
     b = sweep.boundary
@@ -258,11 +278,18 @@ def _summary(doc: _Doc, sweep: Sweep, case: Any, ship: Any) -> None:
         for _, r in b.sort_values(["method", "hs_m", "tp_s"], kind="stable").iterrows():
             brow.append([str(r["method"]), _f(r["hs_m"], 2), _f(r["tp_s"], 2),
                          _f(r["kg_limit_m"]),
-                         f"{_f(r['kg_limit_low_m'])} – {_f(r['kg_limit_high_m'])}",
-                         _f(r["gm_limit_intact_m"]), _f(r["gm_limit_damaged_m"])])
+                         format_interval(r["kg_limit_low_m"], r["kg_limit_high_m"], 3),
+                         _f(r["gm_limit_intact_m"]), _f(r["gm_limit_damaged_m"]),
+                         str(r["status"]) if "status" in r else "–"])
         doc.add(_Heading("Capsize boundary", 3),
                 _Table(["method", "Hs (m)", "Tp (s)", "limiting KG (m)", "interval (m)",
-                        "GM intact (m)", "GM damaged (m)"], brow))
+                        "GM intact (m)", "GM damaged (m)", "status"], brow))
+        if "status" in b:
+            seen = dict.fromkeys(zip(b["method"].astype(str), b["status"].astype(str),
+                                     strict=True))
+            doc.add(_Table(["method", "status", "meaning"],
+                           [[m, st, STATUS_TEXT.get((m, st), "–")] for m, st in seen],
+                           numeric=False))
     else:
         doc.add(_Para("boundary.parquet has no rows.", "note"))
 
@@ -337,7 +364,7 @@ def _cells_table(sweep: Sweep) -> _Table:
         rows.append([_f(r["kg_m"]), _f(r["gm_intact_m"]), _f(r["hs_m"], 2), _f(r["tp_s"], 2),
                      str(int(r["n_runs"])), str(int(r["n_capsize"])), _f(r["p_capsize"], 2),
                      f"{_f(r['p_low'], 2)} – {_f(r['p_high'], 2)}",
-                     "pass" if bool(r["passes_msc141"]) else "fail",
+                     cell_verdict(int(r["n_runs"]), int(r["n_capsize"])),
                      _f(r["median_time_to_capsize_s"], 0)])
     return _Table(["KG (m)", "GM intact (m)", "Hs (m)", "Tp (s)", "runs", "capsizes",
                    "p(capsize)", "95 % interval", "MSC.141", "median time to capsize (s)"],
@@ -458,7 +485,7 @@ def write_report(directory: str | Path, out_html: str | Path | None = None, case
             notes.append(f"The case does not build: {_first_issue(exc)}")
             case_obj = None
 
-    doc = _Doc(f"shipstab report — {sweep.case_name}, damage: {sweep.damage}")
+    doc = _Doc(f"shipstab report — {sweep.case_name}, {damage_text(sweep.damage)}")
     _summary(doc, sweep, case_obj, ship)
     _hydrostatics(doc, sweep, ship, notes)
 
@@ -476,10 +503,17 @@ def write_report(directory: str | Path, out_html: str | Path | None = None, case
     doc.add(_Heading("Capsize boundary"),
             _Figure(plot_boundary(directory, fig_dir / f"{stem}_boundary.png"),
                     "Limiting KG (left axis) and intact GM (right axis) against Hs with the 95 % "
-                    "interval; markers are cells coloured by p(capsize): circles pass MSC.141, "
-                    "crosses fail."),
+                    "interval; markers are cells coloured by p(capsize): circles pass MSC.141 "
+                    "(no capsize in ≥ 10 runs), crosses fail (a capsize), squares have no "
+                    "verdict (no capsize in fewer than 10 runs)."),
             _Figure(plot_cells(directory, fig_dir / f"{stem}_cells.png"),
-                    "p(capsize) over KG × Hs; labels give capsizes/runs."))
+                    "p(capsize) over KG × Hs; labels give capsizes/runs and the MSC.141 "
+                    "verdict."))
+    doc.add(_Heading("Verdicts and statuses", 3),
+            _Table(["verdict", "meaning"], [[k, v] for k, v in VERDICT_TEXT.items()],
+                   numeric=False),
+            _Para("Intervals print as [low, high]; an open end as +inf) or (-inf: no bound "
+                  "from these runs on that side."))
     doc.add(_Heading("Cells"), _cells_table(sweep))
     doc.add(_Heading("Time to capsize"),
             _Figure(plot_capsize_times(directory, fig_dir / f"{stem}_capsize_times.png"),

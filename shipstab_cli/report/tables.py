@@ -144,7 +144,7 @@ def _decode_metadata(schema: pa.Schema) -> dict[str, Any]:
         if key == "pandas" or key.startswith("ARROW:"):
             continue
         text = v.decode(errors="replace")
-        if key == "settings":
+        if key in ("settings", "capsize"):
             try:
                 value = json.loads(text)
             except ValueError:

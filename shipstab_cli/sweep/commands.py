@@ -7,7 +7,6 @@ stderr and exits with status 2 before anything is written.
 
 from __future__ import annotations
 
-import math
 import os
 import sys
 from pathlib import Path
@@ -44,33 +43,37 @@ def _default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _fmt(x: float) -> str:
-    if isinstance(x, float) and math.isnan(x):
-        return "-"
-    if isinstance(x, float) and math.isinf(x):
-        return "+inf" if x > 0 else "-inf"
-    return f"{x:.3f}"
-
-
 def _print_boundary(boundary: dict[str, np.ndarray]) -> None:
-    click.echo(f"  {'Hs m':>6s} {'Tp s':>7s}  {'method':<9s}{'KG lim m':>9s}{'low':>9s}"
-               f"{'high':>9s}{'GM int m':>9s}{'GM dam m':>9s}  status")
+    from ..results.verdicts import format_interval, format_value
+
+    click.echo(f"  {'Hs m':>6s} {'Tp s':>7s}  {'method':<9s}{'KG lim m':>9s}  "
+               f"{'95 % interval m':<18s}{'GM int m':>9s}{'GM dam m':>9s}  status")
     for i in range(len(boundary["hs_m"])):
+        interval = format_interval(boundary["kg_limit_low_m"][i], boundary["kg_limit_high_m"][i],
+                                   3)
         click.echo(f"  {boundary['hs_m'][i]:6.2f} {boundary['tp_s'][i]:7.3f}  "
-                   f"{boundary['method'][i]:<9s}{_fmt(float(boundary['kg_limit_m'][i])):>9s}"
-                   f"{_fmt(float(boundary['kg_limit_low_m'][i])):>9s}"
-                   f"{_fmt(float(boundary['kg_limit_high_m'][i])):>9s}"
-                   f"{_fmt(float(boundary['gm_limit_intact_m'][i])):>9s}"
-                   f"{_fmt(float(boundary['gm_limit_damaged_m'][i])):>9s}  "
+                   f"{boundary['method'][i]:<9s}"
+                   f"{format_value(boundary['kg_limit_m'][i], 3):>9s}  {interval:<18s}"
+                   f"{format_value(boundary['gm_limit_intact_m'][i], 3):>9s}"
+                   f"{format_value(boundary['gm_limit_damaged_m'][i], 3):>9s}  "
                    f"{boundary['status'][i]}")
 
 
-@click.command()
+def _epilog() -> str:
+    from ..results.verdicts import status_help
+
+    # \b keeps click from re-wrapping the lines
+    return "\b\n" + status_help().replace("\n", "\n\b\n")
+
+
+@click.command(epilog=_epilog())
 @click.argument("case_file", metavar="CASE")
 @click.option("-o", "--output", "output", default=None, metavar="DIR",
               help="Output directory (default: out/<case name>).")
-@click.option("--preset", default=None, metavar="res14|quick|FILE",
-              help="Override the case's seaway/simulation keys with a preset (configs/).")
+@click.option("--preset", default=None, metavar="res14|quick|demo|FILE",
+              help="Override the case's simulation keys (how long, how many) with a preset "
+                   "(configs/); a preset that also sets a grid (seaway.hs, seaway.tp, "
+                   "loading.kg) says so on stderr.")
 @click.option("-j", "--jobs", type=click.IntRange(min=1), default=None,
               help="Worker processes (default: the CPUs available).")
 @click.option("--backend", type=click.Choice(["loky", "dask"]), default=None,
@@ -84,16 +87,23 @@ def _print_boundary(boundary: dict[str, np.ndarray]) -> None:
               help="Concentrate runs where the outcome changes in KG (per Hs).")
 @click.option("--batch-size", type=click.IntRange(min=1), default=None,
               help="Runs per batch / part file (default: automatic).")
-@click.option("--quiet", is_flag=True, help="No progress output.")
+@click.option("--quiet", is_flag=True,
+              help="No progress output (the summary at the end is still printed).")
 def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | None,
           backend: str | None, scheduler: str | None, resume: bool, force: bool,
           adaptive: bool, batch_size: int | None, quiet: bool) -> None:
-    """Run the KG x Hs (x Tp) survival matrix of CASE; write runs, cells and boundary tables."""
+    """Run the KG x Hs (x Tp) survival matrix of CASE; write runs, cells and boundary tables.
+
+    Every run starts at the damaged equilibrium plus 1 deg of heel toward the damage
+    (MSC.141(76)) and lasts simulation.duration; a cell's verdict and a limit's status are
+    explained below.
+    """
+    from ..api import sweep as api_sweep
+    from ..case import CaseError
     from .backends import BackendError
-    from .engine import SweepOptions, run_sweep
-    from .presets import PresetError, apply_preset, load_preset
+    from .presets import PresetError, grid_changes
     from .progress import format_seconds
-    from .store import OutputDir, StoreError
+    from .store import StoreError
 
     if resume and force:
         _fail("give either --resume (continue the sweep in DIR) or --force (start again), "
@@ -101,69 +111,65 @@ def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | No
     if scheduler is not None and backend == "loky":
         _fail("--scheduler is for --backend dask")
     backend = backend or ("dask" if scheduler is not None else "loky")
-    try:
-        chosen = load_preset(preset) if preset is not None else None
-    except PresetError as exc:
-        _fail(exc.lines)
     case = _load(case_file)
-    try:
-        case = apply_preset(case, chosen)
-    except PresetError as exc:
-        _fail(exc.lines)
-    if case.seaway is None:
-        _fail(f"{case_file}: seaway: the case has no seaway section; a sweep needs seaway.hs "
-              "(or a preset that gives it)")
-    from ..case import CaseError
-    from ..geometry.ship import build_ship
-
-    try:
-        ship, warnings = build_ship(case)
-    except CaseError as exc:
-        _fail([str(i) for i in exc.issues])
-    out = OutputDir(output if output is not None else Path("out") / case.name)
+    n_jobs = jobs or _default_jobs()
     mode = "quiet" if quiet else ("tty" if sys.stderr.isatty() else "plain")
-    options = SweepOptions(jobs=jobs or _default_jobs(), backend=backend, scheduler=scheduler,
-                           adaptive=adaptive, resume=resume, force=force,
-                           batch_size=batch_size, progress=mode)
 
-    def announce() -> None:
-        for w in warnings:
+    def announce(merged: Any, chosen: Any) -> None:
+        from ..api import case_warnings
+
+        for w in case_warnings(merged):
             click.echo(f"warning: {w}", err=True)
+        for line in grid_changes(case, chosen):
+            click.echo(f"note: {line}", err=True)
         if quiet:
             return
         from .tasks import series_of
 
-        n_series = len(series_of(case))
-        n_grid = len(case.loading.kg) * n_series * case.simulation.realisations
+        n_series = len(series_of(merged))
+        sim = merged.simulation
+        n_grid = len(merged.loading.kg) * n_series * sim.realisations
         what = "adaptive sweep over" if adaptive else "sweep of"
-        click.echo(f"{case.name}: {what} {len(case.loading.kg)} KG x {n_series} (Hs, Tp) x "
-                   f"{case.simulation.realisations} realisations = {n_grid} runs"
-                   f"{' on the full grid' if adaptive else ''}, {case.simulation.duration:g} s "
-                   f"each; {options.jobs} job(s), {backend}"
+        click.echo(f"{merged.name}: {what} {len(merged.loading.kg)} KG x {n_series} (Hs, Tp) x "
+                   f"{sim.realisations} realisations = {n_grid} runs"
+                   f"{' on the full grid' if adaptive else ''}, {sim.duration:g} s "
+                   f"each; {n_jobs} job(s), {backend}"
                    + (f", preset {chosen.name}" if chosen else ""), err=True)
 
     try:
-        summary = run_sweep(case, ship, out, options, chosen, announce)
-    except StoreError as exc:
-        _fail(str(exc))
-    except BackendError as exc:
-        _fail(str(exc))
+        res = api_sweep(case, preset=preset, jobs=n_jobs, out=output, resume=resume,
+                        force=force, adaptive=adaptive, backend=backend, scheduler=scheduler,
+                        batch_size=batch_size, progress=mode, on_start=announce)
+    except CaseError as exc:
+        _fail([str(i) for i in exc.issues])
+    except (PresetError, StoreError, BackendError) as exc:
+        _fail(getattr(exc, "lines", None) or str(exc))
     except KeyboardInterrupt:
-        click.echo(f"\ninterrupted: finished batches are saved in {out.path}; continue with "
-                   f"shipstab sweep {case_file} -o {out.path} --resume"
+        out = output if output is not None else str(Path("out") / case.name)
+        click.echo(f"\ninterrupted: finished batches are saved in {out}; continue with "
+                   f"shipstab sweep {case_file} -o {out} --resume"
                    + (f" --preset {preset}" if preset else "")
                    + (" --adaptive" if adaptive else ""), err=True)
         sys.exit(EXIT_INTERRUPTED)
-    if quiet:
-        return
+    summary = res.summary
     extra = f", {summary.n_resumed} resumed" if summary.n_resumed else ""
     share = (f" ({100.0 * summary.n_tasks / summary.n_grid:.0f} % of the full grid's "
              f"{summary.n_grid})" if adaptive else "")
     click.echo(f"{summary.n_tasks} runs{share} ({summary.n_run} run now{extra}) in "
                f"{format_seconds(summary.wall_s)}: {summary.n_capsize} capsized, "
                f"{summary.n_diverged} diverged")
-    click.echo(f"wrote {out.path}/runs.parquet, cells.parquet, boundary.parquet")
+    click.echo(f"wrote {res.path}/runs.parquet, cells.parquet, boundary.parquet")
+    _print_cells(res.cells)
     _print_boundary(summary.boundary)
+
+
+def _print_cells(cells: Any) -> None:
+    """The cells' MSC.141 verdicts in one line (pass / fail / no verdict counts)."""
+    from ..results.verdicts import FAIL, NO_VERDICT, PASS, cell_verdicts
+
+    v = cell_verdicts(cells["n_runs"], cells["n_capsize"])
+    click.echo(f"cells: {len(v)}; MSC.141 verdicts: {int(np.sum(v == PASS))} pass, "
+               f"{int(np.sum(v == FAIL))} fail, {int(np.sum(v == NO_VERDICT))} {NO_VERDICT}")
 
 
 def _settings_case(settings: dict[str, Any]) -> tuple[Any, Any]:
@@ -222,7 +228,8 @@ def boundary(directory: str, quiet: bool) -> None:
 
 @click.command()
 @click.argument("directory", metavar="DIR")
-@click.option("--csv", "as_csv", is_flag=True, help="runs.csv, cells.csv, boundary.csv.")
+@click.option("--csv", "as_csv", is_flag=True,
+              help="runs.csv, cells.csv, boundary.csv and metadata.json (provenance).")
 @click.option("--xlsx", "as_xlsx", is_flag=True,
               help="results.xlsx: one sheet per table and one of metadata (needs openpyxl: "
                    "pip install 'shipstab-cli[xlsx]').")

@@ -9,7 +9,9 @@ folder is the first that exists of:
 3. ``configs/`` at the root of the source tree the package is imported from (an editable
    install, ``pip install -e .``, or running from a checkout): ``<repo>/configs``.
 
-A preset holds only ``seaway``, ``simulation`` and an optional ``description``. The merge is a
+A preset holds ``seaway``, ``simulation``, an optional ``description`` and, for a demo or a
+study that needs its own KG grid, ``loading: {kg: ...}`` (no other loading key: a preset never
+changes the ship). The merge is a
 deep merge of mappings: each key the preset gives replaces the case's value of that key
 (nested mappings such as ``simulation.capsize`` are merged key by key; lists and numbers are
 replaced whole); every other key keeps the case's value. If the case has no ``seaway``
@@ -30,10 +32,17 @@ from pydantic import ValidationError
 
 from ..case.errors import format_path
 
-__all__ = ["PRESET_KEYS", "Preset", "PresetError", "apply_preset", "load_preset",
-           "preset_dirs", "preset_names"]
+__all__ = ["GRID_KEYS", "PRESET_KEYS", "Preset", "PresetError", "apply_preset",
+           "grid_changes", "load_preset", "preset_dirs", "preset_names"]
 
-PRESET_KEYS = ("description", "seaway", "simulation")
+PRESET_KEYS = ("description", "seaway", "simulation", "loading")
+
+GRID_KEYS = (("seaway", "hs"), ("seaway", "tp"), ("loading", "kg"))
+"""The keys that make up a sweep's grid. A preset is meant to change how long and how many
+(``simulation.duration``, ``realisations``, the capsize window); one that also sets a grid key
+replaces that grid, and :func:`grid_changes` says so (the CLI prints it on stderr)."""
+
+_LOADING_KEYS = ("kg",)
 
 
 class PresetError(ValueError):
@@ -101,8 +110,11 @@ def load_preset(spec: str) -> Preset:
         raise PresetError([f"{label}: a preset must be a YAML mapping of keys"])
     problems = [f"{label}: {k}: unknown key (a preset may set: {', '.join(PRESET_KEYS)})"
                 for k in data if k not in PRESET_KEYS]
-    problems += [f"{label}: {k}: must be a mapping" for k in ("seaway", "simulation")
+    problems += [f"{label}: {k}: must be a mapping" for k in ("seaway", "simulation", "loading")
                  if k in data and not isinstance(data[k], dict)]
+    if isinstance(data.get("loading"), dict):
+        problems += [f"{label}: loading.{k}: a preset may set only loading.kg (the KG grid), "
+                     "not the ship's loading" for k in data["loading"] if k not in _LOADING_KEYS]
     if problems:
         raise PresetError(problems)
     return Preset(path.stem, path.resolve(), data)
@@ -139,4 +151,35 @@ def apply_preset(case: Any, preset: Preset | None) -> Any:
         raise PresetError(lines) from None
     out._attach(file=case.file, source_path=case.source_path, sha256=case.sha256,
                 lines=dict(case._lines))
+    return out
+
+
+def _grid_text(value: Any) -> str:
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {v:g}" if isinstance(v, int | float) else f"{k}: {v}"
+                               for k, v in value.items()) + "}"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(f"{v:g}" if isinstance(v, int | float) else str(v)
+                               for v in value) + "]"
+    return f"{value:g}" if isinstance(value, int | float) else str(value)
+
+
+def grid_changes(case: Any, preset: Preset | None) -> list[str]:
+    """One sentence per grid key (:data:`GRID_KEYS`) that ``preset`` replaces in ``case`` with
+    a different value, naming the key, the case's value and the preset's; [] when it
+    replaces none."""
+    if preset is None:
+        return []
+    raw = yaml.safe_load(case.source_path.read_text(encoding="utf-8-sig")) or {}
+    out = []
+    for section, key in GRID_KEYS:
+        given = preset.data.get(section)
+        if not isinstance(given, dict) or key not in given:
+            continue
+        mine = (raw.get(section) or {}).get(key) if isinstance(raw.get(section), dict) else None
+        if mine == given[key]:
+            continue
+        was = "nothing" if mine is None else _grid_text(mine)
+        out.append(f"preset {preset.name} replaces the case's {section}.{key} ({was}) with "
+                   f"{_grid_text(given[key])}")
     return out

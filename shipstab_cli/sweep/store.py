@@ -48,7 +48,7 @@ __all__ = ["OutputDir", "StoreError", "read_columns", "read_metadata"]
 MANIFEST = "sweep.json"
 PARTS = "parts"
 TABLES = ("runs.parquet", "cells.parquet", "boundary.parquet")
-EXPORTS = ("runs.csv", "cells.csv", "boundary.csv", "results.xlsx")
+EXPORTS = ("runs.csv", "cells.csv", "boundary.csv", "metadata.json", "results.xlsx")
 
 
 class StoreError(ValueError):
