@@ -217,22 +217,22 @@ def test_quick_keeps_the_case_grid_and_says_nothing(tmp_path):
 def test_a_preset_that_sets_a_grid_says_so(tmp_path):
     case = write(tmp_path, kg="[3.0, 4.0]", hs="[2.0, 3.0, 4.0]", n=1)
     preset = tmp_path / "mine.yaml"
-    preset.write_text("seaway: {hs: [1.0]}\nloading: {kg: [3.5]}\nsimulation: {duration: 5}\n")
+    preset.write_text("seaway: {hs: [1.0], tp: [4.5]}\nsimulation: {duration: 5}\n")
     res = run("validate", case, "--preset", preset)
     assert res.exit_code == 0, res.output
     notes = [ln for ln in res.stderr.splitlines() if ln.startswith("note:")]
     assert len(notes) == 2
-    assert "seaway.hs ([2, 3, 4]) with [1]" in notes[0]
-    assert "loading.kg ([3, 4]) with [3.5]" in notes[1]
-    assert "runs          1 = 1 KG x 1 (Hs, Tp) x 1 realisations, 5 s each" in res.stdout
+    assert "preset mine replaces the case's seaway.hs ([2, 3, 4]) with [1]" in notes[0]
+    assert "seaway.tp (4*sqrt(hs)) with [4.5]" in notes[1]
+    assert "runs          2 = 2 KG x 1 (Hs, Tp) x 1 realisations, 5 s each" in res.stdout
     swept = run("sweep", case, "--preset", preset, "-j", "1", "-o", tmp_path / "o", "--quiet")
     assert swept.exit_code == 0, swept.output
     assert "note: preset mine replaces the case's seaway.hs" in swept.stderr
-    # a preset may not change the ship
+    # a preset may not change the ship or its KG grid
     bad = tmp_path / "bad.yaml"
-    bad.write_text("loading: {displacement: 2000}\n")
+    bad.write_text("loading: {kg: [3.5]}\n")
     res = run("validate", case, "--preset", bad)
-    assert res.exit_code == 2 and "only loading.kg" in res.stderr
+    assert res.exit_code == 2 and "loading: unknown key" in res.stderr
 
 
 # -- the start state and what a run reports -----------------------------------------------------

@@ -24,7 +24,13 @@ from click.testing import CliRunner
 from shipstab_cli.case import load_case
 from shipstab_cli.cli import main
 from shipstab_cli.results.schema import BOUNDARY_COLUMNS, CELL_COLUMNS, RUN_COLUMNS
-from shipstab_cli.sweep.presets import PresetError, apply_preset, load_preset, preset_names
+from shipstab_cli.sweep.presets import (
+    PresetError,
+    apply_preset,
+    grid_changes,
+    load_preset,
+    preset_names,
+)
 from shipstab_cli.sweep.tasks import Task, auto_batch_size, make_batches, task_matrix
 
 BARGE = """\

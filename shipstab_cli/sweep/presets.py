@@ -9,9 +9,8 @@ folder is the first that exists of:
 3. ``configs/`` at the root of the source tree the package is imported from (an editable
    install, ``pip install -e .``, or running from a checkout): ``<repo>/configs``.
 
-A preset holds ``seaway``, ``simulation``, an optional ``description`` and, for a demo or a
-study that needs its own KG grid, ``loading: {kg: ...}`` (no other loading key: a preset never
-changes the ship). The merge is a
+A preset holds only ``seaway``, ``simulation`` and an optional ``description`` (never the
+ship or its KG grid). The merge is a
 deep merge of mappings: each key the preset gives replaces the case's value of that key
 (nested mappings such as ``simulation.capsize`` are merged key by key; lists and numbers are
 replaced whole); every other key keeps the case's value. If the case has no ``seaway``
@@ -35,14 +34,13 @@ from ..case.errors import format_path
 __all__ = ["GRID_KEYS", "PRESET_KEYS", "Preset", "PresetError", "apply_preset",
            "grid_changes", "load_preset", "preset_dirs", "preset_names"]
 
-PRESET_KEYS = ("description", "seaway", "simulation", "loading")
+PRESET_KEYS = ("description", "seaway", "simulation")
 
-GRID_KEYS = (("seaway", "hs"), ("seaway", "tp"), ("loading", "kg"))
-"""The keys that make up a sweep's grid. A preset is meant to change how long and how many
+GRID_KEYS = (("seaway", "hs"), ("seaway", "tp"))
+"""The sea-state grid keys a preset can set (the KG grid, ``loading.kg``, belongs to the case:
+a preset cannot touch ``loading``). A preset is meant to change how long and how many
 (``simulation.duration``, ``realisations``, the capsize window); one that also sets a grid key
 replaces that grid, and :func:`grid_changes` says so (the CLI prints it on stderr)."""
-
-_LOADING_KEYS = ("kg",)
 
 
 class PresetError(ValueError):
@@ -110,11 +108,8 @@ def load_preset(spec: str) -> Preset:
         raise PresetError([f"{label}: a preset must be a YAML mapping of keys"])
     problems = [f"{label}: {k}: unknown key (a preset may set: {', '.join(PRESET_KEYS)})"
                 for k in data if k not in PRESET_KEYS]
-    problems += [f"{label}: {k}: must be a mapping" for k in ("seaway", "simulation", "loading")
+    problems += [f"{label}: {k}: must be a mapping" for k in ("seaway", "simulation")
                  if k in data and not isinstance(data[k], dict)]
-    if isinstance(data.get("loading"), dict):
-        problems += [f"{label}: loading.{k}: a preset may set only loading.kg (the KG grid), "
-                     "not the ship's loading" for k in data["loading"] if k not in _LOADING_KEYS]
     if problems:
         raise PresetError(problems)
     return Preset(path.stem, path.resolve(), data)
