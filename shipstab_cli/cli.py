@@ -109,8 +109,10 @@ def validate(case_file: str) -> None:
               help="Also write the intact and damaged GZ curves (0-90 deg) to this PNG.")
 def hydrostatics(case_file: str, kg: float | None, damaged: bool, heel_text: str,
                  as_json: bool, plot_path: str | None) -> None:
-    """Equilibrium, GM and GZ curve of the intact or damaged ship."""
+    """Equilibrium, GM and GZ curve of the intact or damaged ship; with KG above the
+    metacentre, the angle of loll (or that there is no stable equilibrium)."""
     from .hydrostatics.equilibrium import HydrostaticsError
+    from .hydrostatics.summary import hydrostatics_summary, summary_lines
 
     heels = _parse_heels(heel_text)
     case, ship = _load(case_file)
@@ -119,8 +121,7 @@ def hydrostatics(case_file: str, kg: float | None, damaged: bool, heel_text: str
         _fail([f"{case_file}: openings: --damaged needs an opening to the sea; the case has "
                "none"])
     try:
-        cond = ship.condition(kg, damaged=damaged)
-        gz = ship.gz(kg, heels, damaged=damaged)
+        result = hydrostatics_summary(ship, kg, heels, damaged=damaged)
         if plot_path is not None:
             from .report.figures import plot_gz
 
@@ -129,43 +130,14 @@ def hydrostatics(case_file: str, kg: float | None, damaged: bool, heel_text: str
         what = "damaged" if damaged else "intact"
         click.echo(f"{case_file}: no {what} equilibrium at KG {kg:g} m: {exc}", err=True)
         sys.exit(1)
-    result = {
-        "displacement_t": cond.displacement_t,
-        "draft_m": cond.draft_m,
-        "trim_deg": cond.trim_deg,
-        "heel_deg": cond.heel_deg,
-        "kb_m": cond.kb_m,
-        "bm_m": cond.bm_m,
-        "kmt_m": cond.kmt_m,
-        "gm_m": cond.gm_m,
-        "floodwater_t": cond.floodwater_t,
-        "gz": [{"heel_deg": p.heel_deg, "gz_m": p.gz_m} for p in gz],
-    }
     if as_json:
-        click.echo(json.dumps(result))
+        click.echo(json.dumps(result, allow_nan=False))
         return
     what = "damaged (" + ", ".join(c.name for c in ship.flooded_compartments()) + " open)" \
         if damaged else "intact"
     click.echo(f"{case.name}: {what}, KG {kg:g} m")
-    rows = [
-        ("displacement", cond.displacement_t, "t"),
-        ("draft (mid-length)", cond.draft_m, "m"),
-        ("trim (bow down +)", cond.trim_deg, "deg"),
-        ("heel (stbd down +)", cond.heel_deg, "deg"),
-        ("KB", cond.kb_m, "m"),
-        ("BM transverse", cond.bm_m, "m"),
-        ("KMT", cond.kmt_m, "m"),
-        ("GM transverse", cond.gm_m, "m"),
-        ("GM longitudinal", cond.gml_m, "m"),
-        ("floodwater", cond.floodwater_t, "t"),
-        ("waterplane area", cond.awp_m2, "m2"),
-        ("wetted surface", cond.wetted_area_m2, "m2"),
-    ]
-    for name, value, unit in rows:
-        click.echo(f"  {name:<20s}{value:12.4f} {unit}")
-    click.echo("  heel (deg)   GZ (m)")
-    for p in gz:
-        click.echo(f"  {p.heel_deg:9.2f} {p.gz_m:9.4f}")
+    for line in summary_lines(result):
+        click.echo(line)
 
 
 @main.command()

@@ -71,7 +71,10 @@ def test_hydrostatics_json_box_exact(tmp_path):
     assert r.exit_code == 0, r.output
     d = json.loads(r.output)
     assert set(d) == {"displacement_t", "draft_m", "trim_deg", "heel_deg", "kb_m", "bm_m",
-                      "kmt_m", "gm_m", "floodwater_t", "gz"}
+                      "kmt_m", "gm_m", "floodwater_t", "gz", "gml_m", "awp_m2",
+                      "wetted_area_m2", "upright_stable", "loll_deg", "loll_angles_deg",
+                      "gm_loll_m", "loll_search_deg", "status"}
+    assert d["status"] == "stable" and d["loll_deg"] is None
     assert d["draft_m"] == pytest.approx(5.0, abs=1e-9)
     assert d["gm_m"] == pytest.approx(2.5 + 400 / 60 - 6.0, abs=1e-9)
     assert d["kmt_m"] == pytest.approx(2.5 + 400 / 60, abs=1e-9)

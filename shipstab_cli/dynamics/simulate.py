@@ -12,6 +12,18 @@ floodwater (:mod:`shipstab_cli.flooding`). ``simulation.start``:
 * ``intact``: the intact equilibrium, dry compartments; the damage opens at t = 0.
 
 A case without openings is the intact ship from its free-floating equilibrium.
+
+An intact start with KG above the metacentre (GM < 0: the upright state is unstable) and no
+angle of loll (:func:`~shipstab_cli.hydrostatics.equilibrium.loll_search`) within the roll
+criterion (none within ±90°, or beyond the criterion) is a static capsize too; with one, the
+run starts upright, as before, and the ship falls off it toward its loll as the sea (in calm
+water, round-off) disturbs it.
+
+A static capsize is not integrated: ``duration_s`` = ``time_to_capsize_s`` = 0, and
+``max_abs_roll_deg`` / ``mean_heel_final_deg`` give the heel it reaches statically: its stable
+equilibrium beyond the criterion, or 90° toward the side it falls to when it has none within
+±90° (the damage side, or the side of a heeled unstable equilibrium); for ``sink`` the heel of
+the intact equilibrium.
 """
 
 from __future__ import annotations
@@ -52,8 +64,9 @@ class Prepared:
     radiation_report: dict
     flooding: Flooding | None = None
     initial_heel_deg: float = 0.0
-    static: str = ""  # "static" or "sink" when the damaged ship has no equilibrium
+    static: str = ""  # "static" or "sink" when the ship has no stable equilibrium to start from
     damage: str = ""
+    static_heel_deg: float = 0.0  # a static capsize's heel, degrees (module docstring)
 
 
 def radiation_from_database(db, time_step: float | None = DEFAULT_TIME_STEP
@@ -104,7 +117,7 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
     loading condition (KG, m)."""
     from ..flooding.model import damaged_water, flooding_model
     from ..hydrodynamics.roll_damping import roll_damping_from_case
-    from ..hydrostatics.equilibrium import HydrostaticsError
+    from ..hydrostatics.equilibrium import GM_SEARCH_BELOW, HydrostaticsError, loll_search
 
     g_body = ship.g(kg)
     from ..hydrostatics.equilibrium import condition
@@ -114,6 +127,7 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
     damaged = bool(ship.openings)
     damaged_start = damaged and case.simulation.start == "damaged-equilibrium"
     static = ""
+    static_heel = 0.0
     pose = intact_pose
     gm_d = math.nan
     if damaged and ship.flooded_compartments():
@@ -125,9 +139,22 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
                 pose = _stable(ship, g_body, dpose, gm_d, case.simulation.capsize.roll)
                 if pose is None:
                     static, pose = "static", dpose
+                    static_heel = _static_heel(ship, damaged_hull, g_body, dpose, gm_d)
         except HydrostaticsError:
             if damaged_start:
                 static = "sink" if _sinks(ship, g_body) else "static"
+                static_heel = (math.degrees(intact_pose.phi) if static == "sink"
+                               else 90.0 * _fall_side(ship, intact_pose))
+    if pose is intact_pose and not static and not captive and gm < GM_SEARCH_BELOW:
+        # KG above the metacentre, intact start: no angle of loll within the roll criterion
+        # is a static capsize, as for the damaged start. (With one, the run starts upright as
+        # before and falls off it toward the loll.)
+        found = loll_search(ship.intact(), ship.volume, g_body, intact_pose)
+        lolls = sorted(found.lolls, key=lambda lo: (round(abs(lo.heel_deg), 6), -lo.heel_deg))
+        within = bool(lolls) and abs(lolls[0].heel_deg) <= case.simulation.capsize.roll
+        if not within and (lolls or not all(found.restoring)):
+            static = "static"
+            static_heel = lolls[0].heel_deg if lolls else 90.0 * _fall_side(ship, intact_pose)
     mass = ship.displacement_t * 1000.0
     body = RigidBody(ship.hull.vertices, ship.hull.faces, g_body, mass, ship.radii_of_gyration,
                      ship.rho, ship.gravity)
@@ -191,7 +218,33 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
                 heel0 = 1.0 if (sides and sides[0] == "starboard") else -1.0
         damage = ",".join(o.name for o in ship.openings if o.side is not None)
     return Prepared(body, (pose.z_g, pose.phi, pose.theta), gm, gm_d, rad, db, settings, report,
-                    flooding, heel0, static, damage)
+                    flooding, heel0, static, damage, static_heel)
+
+
+def _fall_side(ship: Ship, pose) -> float:
+    """+1 (starboard) or −1 (port): the side a ship without a stable equilibrium falls to —
+    the side it already heels to (beyond 0.5°), else the damage side, else starboard."""
+    if abs(math.degrees(pose.phi)) > 0.5:
+        return math.copysign(1.0, pose.phi)
+    sides = [o.side for o in ship.openings if o.side is not None]
+    return -1.0 if (sides and sides[0] == "port") else 1.0
+
+
+def _static_heel(ship: Ship, hull, g_body: np.ndarray, pose, gm: float) -> float:
+    """Signed heel (degrees) a damaged ship with no stable equilibrium within the roll
+    criterion reaches: its equilibrium ``pose`` when stable (GM ``gm`` > 0, beyond the
+    criterion), else the nearest angle of loll within ±90°, else 90° toward its fall side."""
+    from ..hydrostatics.equilibrium import GM_SEARCH_BELOW, HydrostaticsError, loll_search
+
+    if gm >= GM_SEARCH_BELOW:
+        return math.degrees(pose.phi)
+    try:
+        lolls = loll_search(hull, ship.volume, g_body, pose).lolls
+    except HydrostaticsError:
+        lolls = []
+    if lolls:
+        return min(lolls, key=lambda lo: (round(abs(lo.heel_deg), 6), -lo.heel_deg)).heel_deg
+    return 90.0 * _fall_side(ship, pose)
 
 
 def _stable(ship: Ship, g_body: np.ndarray, pose, gm: float, limit_deg: float):
@@ -310,8 +363,9 @@ def run_case(case, ship: Ship, kg: float, *, hs: float | None = None, tp: float 
     if duration is not None or captive != s.captive:
         s = Settings(**{**s.__dict__, "duration": duration or s.duration, "captive": captive})
     t0 = time.perf_counter()
-    if prep.static:
-        res = RunResult("capsize", prep.static, 0.0, math.nan, math.nan,
+    if prep.static:  # not integrated: the heel it reaches statically
+        res = RunResult("capsize", prep.static, 0.0, abs(prep.static_heel_deg),
+                        prep.static_heel_deg,
                         {k: np.zeros(0) for k in ("t_s", "x_m", "y_m", "z_m", "roll_deg",
                                                   "pitch_deg", "yaw_deg", "wave_m")})
     else:

@@ -345,3 +345,115 @@ def gz_curve(
     for i in range(len(heels_deg)):
         out.append(results[i])
     return out
+
+
+# -- angle of loll ---------------------------------------------------------------------------
+#: Upright (or free-floating) GM below this (m) is searched for an angle of loll.
+GM_SEARCH_BELOW = 1e-6
+
+#: Heel offsets (degrees) from the unstable equilibrium at which GZ is sampled to bracket a
+#: loll: fine near it (a GM of −1e-7 m lolls at ~0.01°), then every degree.
+_LOLL_FINE_DEG = (0.01, 0.03, 0.1, 0.3)
+
+
+@dataclass
+class Loll:
+    """A stable equilibrium beside an unstable one: the angle of loll.
+
+    ``heel_deg`` is signed (starboard down +); ``gm_m`` the slope dGZ/dφ there (m/rad), the
+    effective metacentric height about the loll; ``pose`` the free-trim equilibrium.
+    """
+
+    heel_deg: float
+    gm_m: float
+    pose: Pose
+
+
+@dataclass
+class LollSearch:
+    """Stable equilibria found on either side of an equilibrium whose GM is not positive.
+
+    ``lolls``: the nearest stable equilibrium on each side that has one (starboard first).
+    ``reach_deg``: (starboard, port) heels (signed) up to which GZ was searched: the search
+    limit, or the last heel the equilibrium solver could place the ship at.
+    ``restoring``: (starboard, port) — True where GZ already rights the ship at the first
+    sample (0.01° off), i.e. the equilibrium is not unstable toward that side (GM ≈ 0).
+    """
+
+    lolls: list[Loll]
+    reach_deg: tuple[float, float]
+    restoring: tuple[bool, bool]
+
+
+def gz_at(hull: Hull, volume: float, g: np.ndarray, phi: float, start: Pose
+          ) -> tuple[float, Pose]:
+    """GZ (m) at heel ``phi`` (radians), constant displacement, free trim; Newton from
+    ``start``'s draft and trim. Returns (GZ, pose)."""
+    pose = hull.equilibrium(volume, g, heel=phi, start=Pose(start.z_g, phi, start.theta))
+    return float(-hull.integrals(g, pose).centroid[1]), pose
+
+
+def gz_slope(hull: Hull, volume: float, g: np.ndarray, pose: Pose, h: float = 1e-4) -> float:
+    """dGZ/dφ (m/rad) of the free-trim GZ curve at ``pose``'s heel: central difference over
+    ±``h`` rad (truncation ~h²·GZ'''/6 ≈ 1e-8 m/rad for a hull of BM ~ 10 m)."""
+    gp, _ = gz_at(hull, volume, g, pose.phi + h, pose)
+    gm, _ = gz_at(hull, volume, g, pose.phi - h, pose)
+    return (gp - gm) / (2.0 * h)
+
+
+def loll_search(hull: Hull, volume: float, g: np.ndarray, pose: Pose,
+                max_heel_deg: float = 90.0) -> LollSearch:
+    """The angles of loll beside the unstable equilibrium ``pose`` within ±``max_heel_deg``.
+
+    ``pose`` may also be no equilibrium (GZ ≠ 0 there, e.g. the upright ship with G off the
+    centreline): the side it falls to is searched the same way, the other is ``restoring``.
+
+    On each side s (starboard +1, port −1) GZ is sampled at heels φ0 + s·d
+    (d = 0.01, 0.03, 0.1, 0.3, 1, 2, 3, … degrees, continuation from the previous solve) up to
+    the first interval where s·GZ turns from negative to non-negative: there the ship, falling
+    toward s, meets a righting lever, and GZ rises through zero (dGZ/dφ > 0: stable). The root
+    is refined with Brent's method (|Δφ| < 1e-11 rad) and its slope taken by central
+    differences (:func:`gz_slope`).
+    """
+    from scipy.optimize import brentq
+
+    g = np.asarray(g, dtype=np.float64)
+    phi0 = math.degrees(pose.phi)
+    lolls: list[Loll] = []
+    reach = [phi0, phi0]
+    restoring = [False, False]
+    for k, s in enumerate((1.0, -1.0)):
+        offsets = list(_LOLL_FINE_DEG) + [float(d) for d in range(1, int(2 * max_heel_deg) + 2)]
+        heels = [phi0 + s * d for d in offsets if abs(phi0 + s * d) < max_heel_deg]
+        heels.append(s * max_heel_deg)
+        if s * (heels[-1] - phi0) <= 0.0:
+            continue
+        prev_phi, prev_pose = math.radians(phi0), pose
+        for i, h in enumerate(heels):
+            phi = math.radians(h)
+            try:
+                gz, p = gz_at(hull, volume, g, phi, prev_pose)
+            except HydrostaticsError:
+                break
+            reach[k] = h
+            if s * gz >= 0.0:
+                if i == 0:
+                    restoring[k] = True
+                    break
+                if gz == 0.0:
+                    root, rpose = phi, p
+                else:
+                    start = prev_pose
+
+                    def f(x: float, start: Pose = start) -> float:
+                        return gz_at(hull, volume, g, x, start)[0]
+
+                    try:
+                        root = brentq(f, prev_phi, phi, xtol=1e-11, rtol=1e-14, maxiter=200)
+                    except ValueError:  # GZ(φ) re-solved from the bracket's start is ~0
+                        root = phi
+                    _, rpose = gz_at(hull, volume, g, root, start)
+                lolls.append(Loll(math.degrees(root), gz_slope(hull, volume, g, rpose), rpose))
+                break
+            prev_phi, prev_pose = phi, p
+    return LollSearch(lolls, (reach[0], reach[1]), (restoring[0], restoring[1]))
