@@ -8,11 +8,14 @@ The Python API (design §9; :mod:`shipstab_cli.api`)::
     row, ts = ss.simulate(case, kg=6.914, hs=2.5, seed=1)  # dict as `simulate --json`, DataFrame
     res = ss.sweep(case, preset="quick", jobs=2, out="out/roro")   # res.runs, .cells, .boundary
 
-The names are imported on first use, so ``import shipstab_cli`` stays light.
+``ss.hydrostatics`` and ``ss.sweep`` are the API's functions, although subpackages of the same
+names exist (``shipstab_cli.hydrostatics``, ``shipstab_cli.sweep``): those are imported here
+first, so that the functions bound after them stay; reach the subpackages with ``from
+shipstab_cli.sweep import engine`` or ``importlib.import_module``. The API module imports
+only the standard library; numpy, numba and the rest load on the first call.
 """
 
 from importlib.metadata import PackageNotFoundError, version
-from typing import Any
 
 from ._exit_guard import install as _install_exit_guard
 
@@ -23,23 +26,28 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 
 _install_exit_guard()
 
-_API = ("load_case", "hydrostatics", "simulate", "sweep", "open_sweep", "read_table",
-        "SweepResult")
+# The subpackages whose names the API's functions take: import them (their __init__ files are
+# empty or docstrings) before binding the functions, because importing a subpackage later
+# would set the package attribute to the module.
+from . import hydrostatics as _hydrostatics_package  # noqa: E402, F401
+from . import sweep as _sweep_package  # noqa: E402, F401
+from .api import (  # noqa: E402
+    SweepResult,
+    hydrostatics,
+    load_case,
+    open_sweep,
+    read_table,
+    simulate,
+    sweep,
+)
 
-__all__ = ["CaseError", "__version__", *_API]
 
-
-def __getattr__(name: str) -> Any:
-    if name in _API:
-        from . import api
-
-        return getattr(api, name)
-    if name == "CaseError":
+def __getattr__(name: str):  # noqa: ANN202 - module attribute hook
+    if name == "CaseError":  # loaded on use: the case package imports pydantic
         from .case.errors import CaseError
 
         return CaseError
     raise AttributeError(f"module 'shipstab_cli' has no attribute {name!r}")
 
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__all__ = ["CaseError", "SweepResult", "__version__", "hydrostatics", "load_case", "open_sweep",
+           "read_table", "simulate", "sweep"]

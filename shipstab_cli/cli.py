@@ -7,6 +7,7 @@ with status 2, without a traceback and without writing anything.
 from __future__ import annotations
 
 import json
+import math
 import sys
 
 import click
@@ -62,13 +63,28 @@ def main() -> None:
 
 @main.command()
 @click.argument("case_file", metavar="CASE")
-def validate(case_file: str) -> None:
+@click.option("--preset", default=None, metavar="res14|quick|demo|FILE",
+              help="Also merge this sweep preset and print the matrix the sweep would run.")
+def validate(case_file: str, preset: str | None) -> None:
     """Check a case file and print a short summary (or every error, exit status 2)."""
     case, ship = _load(case_file)
+    chosen = None
+    if preset is not None:
+        from .sweep.presets import PresetError, apply_preset, grid_changes, load_preset
+
+        try:
+            chosen = load_preset(preset)
+            merged = apply_preset(case, chosen)
+        except PresetError as exc:
+            _fail(exc.lines)
+        for line in grid_changes(case, chosen):
+            click.echo(f"note: {line}", err=True)
+        case = merged
     h = case.hull
     kind = next(k for k in ("box", "wigley", "parametric", "offsets", "mesh")
                 if getattr(h, k) is not None)
-    click.echo(f"{case_file}: valid (schema_version {case.schema_version})")
+    click.echo(f"{case_file}: valid (schema_version {case.schema_version})"
+               + (f", with preset {chosen.name} ({chosen.path})" if chosen else ""))
     click.echo(f"  case          {case.name}")
     click.echo(f"  hull          {kind}, {ship.hull.n_faces} triangles, "
                f"L {ship.length:.2f} m, B(wl) {ship.breadth:.2f} m, depth {ship.depth:.2f} m")
@@ -85,16 +101,27 @@ def validate(case_file: str) -> None:
         what = "joins" if o.side is None else f"{o.side}, opens"
         click.echo(f"    {o.name:<20s} {o.kind:<9s} {o.area():7.2f} m2  {what} "
                    + ", ".join(o.connects))
-    kgs = ship.kg_values
-    click.echo(f"  KG grid       {len(kgs)} values, {min(kgs):g} .. {max(kgs):g} m")
+    kgs = list(case.loading.kg)
+    click.echo(f"  KG grid       {len(kgs)} values: " + ", ".join(f"{k:g}" for k in kgs) + " m")
     if case.seaway is not None:
+        from .sweep.tasks import series_of
+
+        series = series_of(case)
         hs = case.seaway.hs
-        n_tp = sum(len(case.seaway.tp_values(x)) for x in hs)
-        n_runs = len(kgs) * n_tp * case.simulation.realisations
-        click.echo(f"  Hs grid       {len(hs)} values, {min(hs):g} .. {max(hs):g} m; "
-                   f"{n_tp} (Hs, Tp) pairs")
-        click.echo(f"  runs          {n_runs} ({case.simulation.realisations} realisations "
-                   f"per cell, {case.simulation.duration:g} s each)")
+        n_runs = len(kgs) * len(series) * case.simulation.realisations
+        click.echo(f"  Hs grid       {len(hs)} values: " + ", ".join(f"{h:g}" for h in hs)
+                   + f" m; {len(series)} (Hs, Tp) pairs: "
+                   + ", ".join(f"({h:g}, {t:.3g})" for h, t in series))
+        sim = case.simulation
+        click.echo(f"  runs          {n_runs} = {len(kgs)} KG x {len(series)} (Hs, Tp) x "
+                   f"{sim.realisations} realisations, {sim.duration:g} s each "
+                   f"({n_runs * sim.duration / 3600.0:.1f} h simulated)")
+        click.echo("  start         damaged equilibrium, + 1 deg of heel toward the damage "
+                   "when it floats upright (MSC.141(76))"
+                   if sim.start == "damaged-equilibrium" and ship.flooded_compartments()
+                   else "  start         the intact equilibrium" + (
+                       "; the damage opens at t = 0" if ship.flooded_compartments() else
+                       " (no opening to the sea)"))
 
 
 @main.command()
@@ -241,7 +268,8 @@ def seaway(case_file: str, hs: float, tp: float | None, seed: int, duration: flo
 @click.option("--period", type=click.FloatRange(min=0.0, min_open=True), default=None,
               help="Regular wave period, s.")
 @click.option("--initial-heel", type=float, default=0.0, show_default=True,
-              help="Heel added to the equilibrium at t = 0, degrees (starboard down +).")
+              help="Heel added at t = 0 to the start (the damaged equilibrium plus 1 deg "
+                   "toward the damage, MSC.141), degrees, starboard down +.")
 @click.option("--duration", type=click.FloatRange(min=0.0, min_open=True), default=None,
               help="Simulated time, s (default: the case's simulation.duration).")
 @click.option("--captive", is_flag=True, help="Hold the ship at its initial position.")
@@ -259,11 +287,22 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
              duration: float | None, captive: bool, timeseries: str | None,
              deck_snapshots: str | None, as_json: bool, no_cache: bool) -> None:
     """Integrate one run in calm water, a regular or an irregular sea (damaged when the case
-    has openings: flooding from its simulation.start)."""
-    import math
+    has openings: flooding from its simulation.start).
+
+    \b
+    Start: with simulation.start: damaged-equilibrium (the default) the run starts from the
+    damaged equilibrium (floodwater in the rooms open to the sea) plus 1 deg of heel toward
+    the damage when that equilibrium is upright, as MSC.141(76) asks; --initial-heel adds to
+    that. With start: intact, from the intact equilibrium, the damage opening at t = 0.
+    \b
+    Output: max |roll| is that of the motion after the ramp-in (t >= simulation.ramp), so the
+    start heel itself is not counted; z_m (heave) is the height of the centre of gravity
+    above the calm-water surface (earth axes, m).
+    """
     from pathlib import Path
 
-    from .dynamics.simulate import run_case
+    from .api import json_row, run_one
+    from .case import CaseError
     from .hydrostatics.equilibrium import HydrostaticsError
     from .results.parquet_io import write_table_atomic
 
@@ -275,27 +314,28 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
         if out is not None and Path(out).is_dir():
             _fail([f"{out}: is a directory; give a file name for the Parquet output"])
     case, ship = _load(case_file)
-    if deck_snapshots is not None and not any(
-            c.floodwater == "shallow-water" for c in ship.compartments):
-        _fail([f"{case_file}: --deck-snapshots: the case has no compartment with "
-               "floodwater: {model: shallow-water}"])
-    if hs is not None and tp is None:
-        if case.seaway is None:
-            _fail([f"{case_file}: seaway: the case has no seaway section; give --tp"])
-        tp = case.seaway.tp_values(hs)[0]
     regular = (regular_height, period) if regular_height is not None else None
     try:
-        from .dynamics.simulate import prepare
-
-        prep = prepare(case, ship, kg, use_cache=not no_cache, progress=True, captive=captive)
-        res, row = run_case(case, ship, kg, hs=hs, tp=tp, index=seed, regular=regular,
-                            initial_heel_deg=initial_heel, duration=duration, captive=captive,
-                            prepared=prep, deck_snapshots=4 if deck_snapshots else 0)
+        res, row = run_one(case, kg, hs=hs, tp=tp, seed=seed, regular=regular,
+                           initial_heel=initial_heel, duration=duration, captive=captive,
+                           use_cache=not no_cache, progress=True,
+                           deck_snapshots=4 if deck_snapshots else 0)
+    except CaseError as exc:
+        _fail([f"{case_file}: {i.path + ': ' if i.path else ''}{i.message}"
+               for i in exc.issues])
     except HydrostaticsError as exc:
         click.echo(f"{case_file}: no equilibrium at KG {kg:g} m: {exc}", err=True)
         sys.exit(1)
+    sim = case.simulation
     meta = {"shipstab_version": __version__, "case_sha256": case.sha256,
-            "settings": json.dumps({k: v for k, v in row.items() if k != "wall_s"})}
+            "settings": json.dumps({k: v for k, v in row.items() if k != "wall_s"}),
+            "capsize": json.dumps({"roll_deg": sim.capsize.roll,
+                                   "mean_heel_deg": sim.capsize.mean_heel,
+                                   "window_s": sim.capsize.mean_heel_window}),
+            "columns": "t_s time; x_m, y_m, z_m centre of gravity in earth axes (z_m: height "
+                       "above the calm-water surface); roll/pitch/yaw_deg; wave_m incident "
+                       "wave at G; water_<room>_t floodwater (t), water_<room>_x/y/z_m its "
+                       "centroid in body axes (from AP, centreline, baseline)"}
     if deck_snapshots is not None and res.deck is not None:
         try:
             Path(deck_snapshots).parent.mkdir(parents=True, exist_ok=True)
@@ -311,21 +351,31 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
         except OSError as exc:
             _fail([f"{timeseries}: cannot write the output: {exc.strerror or exc}"])
     if as_json:
-        click.echo(json.dumps({k: (None if isinstance(v, float) and math.isnan(v) else v)
-                               for k, v in row.items()}))
+        click.echo(json.dumps(json_row(row), allow_nan=False))
         return
+    tp = row["tp_s"]
     sea = ("calm water" if hs is None and regular is None else
            f"regular H {regular[0]:g} m, T {regular[1]:g} s" if regular else
            f"Hs {hs:g} m, Tp {tp:g} s, realisation {seed}")
-    click.echo(f"{case.name}: KG {kg:g} m (GM {row['gm_intact_m']:.3f} m), {sea}, "
-               f"heading {row['heading_deg']:g} deg")
+    gm = f"GM {row['gm_intact_m']:.3f} m intact"
+    if row["damage"] and math.isfinite(row["gm_damaged_m"]):
+        gm += f", {row['gm_damaged_m']:.3f} m damaged"
+    elif row["damage"]:
+        gm += ", no damaged equilibrium"
+    click.echo(f"{case.name}: KG {kg:g} m ({gm}), {sea}, heading {row['heading_deg']:g} deg")
     what = row["outcome"] + (f" ({row['capsize_mode']}) at {row['time_to_capsize_s']:.1f} s"
                              if row["outcome"] == "capsize" else "")
     click.echo(f"  outcome            {what}")
-    click.echo(f"  simulated          {row['duration_s']:.1f} s in {row['wall_s']:.2f} s wall "
-               f"({row['duration_s'] / max(row['wall_s'], 1e-9):.0f}x real time)")
-    click.echo(f"  max |roll|         {row['max_abs_roll_deg']:.2f} deg")
-    click.echo(f"  mean heel (final)  {row['mean_heel_final_deg']:.2f} deg")
+    if row["capsize_mode"] in ("static", "sink"):
+        click.echo("  simulated          not integrated (static capsize: no stable "
+                   "equilibrium to start from)")
+    else:
+        click.echo(f"  simulated          {row['duration_s']:.1f} s in {row['wall_s']:.2f} s "
+                   f"wall ({row['duration_s'] / max(row['wall_s'], 1e-9):.0f}x real time)")
+    for name, key in (("max |roll|", "max_abs_roll_deg"),
+                      ("mean heel (final)", "mean_heel_final_deg")):
+        v = row[key]
+        click.echo(f"  {name:<19s}{v:.2f} deg" if math.isfinite(v) else f"  {name:<19s}–")
     if timeseries is not None:
         click.echo(f"  wrote {timeseries}: {res.series['t_s'].size} rows")
     if deck_snapshots is not None and res.deck is not None:

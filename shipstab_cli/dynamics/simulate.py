@@ -350,6 +350,24 @@ def diffraction_forces(db, waves: Waves) -> np.ndarray | None:
     return out
 
 
+def motion_max_abs_roll(series: dict[str, np.ndarray], ramp_s: float,
+                        whole_run_deg: float) -> float:
+    """The largest |roll| (deg) of the motion: over the recorded samples at t ≥ ``ramp_s``
+    (the seaway's ramp-in, s), so that the start heel — the damaged equilibrium plus 1°
+    toward the damage (MSC.141(76)) and any ``--initial-heel`` — and its first decay are not
+    reported as a response. The record is at most 10 Hz and ends with the final (capsize)
+    state. A run that ends before the ramp is over, or a record with no sample after it,
+    gives ``whole_run_deg`` (the kernel's maximum over every step from t = 0)."""
+    t = series.get("t_s")
+    roll = series.get("roll_deg")
+    if t is None or roll is None or t.size == 0:
+        return whole_run_deg
+    after = t >= ramp_s - 1e-9
+    if ramp_s <= 0.0 or not after.any() or t[-1] < ramp_s:
+        return whole_run_deg
+    return float(np.max(np.abs(roll[after])))
+
+
 def run_case(case, ship: Ship, kg: float, *, hs: float | None = None, tp: float | None = None,
              index: int = 0, regular: tuple[float, float] | None = None,
              initial_heel_deg: float = 0.0, duration: float | None = None,
@@ -374,6 +392,8 @@ def run_case(case, ship: Ship, kg: float, *, hs: float | None = None, tp: float 
                   initial_heel_deg=initial_heel_deg + prep.initial_heel_deg,
                   flooding=prep.flooding, deck_snapshots=deck_snapshots)
     wall = time.perf_counter() - t0
+    max_roll = res.max_abs_roll_deg if prep.static else motion_max_abs_roll(
+        res.series, s.ramp, res.max_abs_roll_deg)
     water = sum((v for k, v in res.series.items()
                  if k.startswith("water_") and k.endswith("_t")),
                 start=np.zeros(res.series["t_s"].size))
@@ -394,7 +414,7 @@ def run_case(case, ship: Ship, kg: float, *, hs: float | None = None, tp: float 
         "outcome": res.outcome,
         "capsize_mode": res.capsize_mode,
         "time_to_capsize_s": float(res.time_to_capsize_s),
-        "max_abs_roll_deg": float(res.max_abs_roll_deg),
+        "max_abs_roll_deg": float(max_roll),
         "mean_heel_final_deg": float(res.mean_heel_final_deg),
         "max_floodwater_t": float(water.max()) if water.size else 0.0,
         "final_floodwater_t": float(water[-1]) if water.size else 0.0,

@@ -316,16 +316,23 @@ def build_ship(case: Case) -> tuple[Ship, list[Issue]]:
 
     # -- intact GM of the KG grid ----------------------------------------------------------
     negative = []
+    km = math.nan  # KMT does not depend on KG: from the first KG with an equilibrium
     for kg in ship.kg_values:
         try:
-            gm = ship.condition(kg).gm_m
+            cond = ship.condition(kg)
+            gm = cond.gm_m
+            if not math.isfinite(km):
+                km = cond.kmt_m
         except HydrostaticsError:
             gm = -1.0
         if gm < 0.0:
             negative.append(kg)
     if negative:
-        km = ship.condition(ship.kg_values[0]).kmt_m
+        what = f"KMT = {km:.3f} m" if math.isfinite(km) else \
+            "no upright intact equilibrium at any KG of the grid"
         warnings.append(case.issue("loading.kg", "KG " + ", ".join(f"{k:g}" for k in negative)
-                                   + f" m give negative intact GM (KMT = {km:.3f} m)",
+                                   + f" m give{'s' if len(negative) == 1 else ''} negative "
+                                   f"intact GM ({what}): the ship lolls "
+                                   "or capsizes (shipstab hydrostatics --kg K tells which)",
                                    severity="warning"))
     return ship, warnings
