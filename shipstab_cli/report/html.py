@@ -241,7 +241,9 @@ def _summary(doc: _Doc, sweep: Sweep, case: Any, ship: Any) -> None:
     runs = sweep.runs
     assert runs is not None
     cells = sweep.cells
-    rows: list[list[str]] = [["case", sweep.case_name], ["damage", sweep.damage]]
+    openings = ", ".join(f"'{n.strip()}'" for n in str(sweep.damage).split(",") if n.strip())
+    rows: list[list[str]] = [["case", sweep.case_name],
+                             ["damage openings", openings or "none (intact)"]]
     if case is not None:
         desc = getattr(case, "description", None)
         if desc:

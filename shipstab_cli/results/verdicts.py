@@ -117,14 +117,28 @@ def format_interval(low: Any, high: Any, digits: int = 2) -> str:
 
 
 def status_help(width: int = 0) -> str:
-    """The verdicts and statuses as plain text, one per line (``--help``, README, report)."""
+    """The verdicts and statuses as plain text, one per line (``--help``, README, report);
+    ``width`` > 0 wraps each entry to that many columns, continuation lines indented."""
+    import textwrap
+
+    def entry(key: str, text: str) -> list[str]:
+        line = f"  {key:<22s}{text}"
+        if width <= 0:
+            return [line]
+        return textwrap.wrap(line, width, subsequent_indent=" " * 24)
+
     lines = ["Cell verdicts (MSC.141(76): no capsize in at least 10 runs):"]
-    lines += [f"  {k:<22s}{v}" for k, v in VERDICT_TEXT.items()]
+    for k, v in VERDICT_TEXT.items():
+        lines += entry(k, v)
     lines.append("Boundary status, method logistic (KG at p(capsize) = 0.5, 95 % profile-"
                  "likelihood interval):")
-    lines += [f"  {s:<22s}{t}" for (m, s), t in STATUS_TEXT.items() if m == "logistic"]
+    for (m, st), t in STATUS_TEXT.items():
+        if m == "logistic":
+            lines += entry(st, t)
     lines.append("Boundary status, method msc141 (the highest KG that passes, every lower "
                  "KG passing):")
-    lines += [f"  {s:<22s}{t}" for (m, s), t in STATUS_TEXT.items() if m == "msc141"]
+    for (m, st), t in STATUS_TEXT.items():
+        if m == "msc141":
+            lines += entry(st, t)
     lines.append("Intervals: [low, high]; an open end prints as +inf) or (-inf.")
     return "\n".join(lines)

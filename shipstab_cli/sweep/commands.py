@@ -62,8 +62,8 @@ def _print_boundary(boundary: dict[str, np.ndarray]) -> None:
 def _epilog() -> str:
     from ..results.verdicts import status_help
 
-    # \b keeps click from re-wrapping the lines
-    return "\b\n" + status_help().replace("\n", "\n\b\n")
+    # \b keeps click from re-wrapping the paragraph that follows (it has no blank line)
+    return "\b\n" + status_help(width=96)
 
 
 @click.command(epilog=_epilog())
