@@ -68,6 +68,11 @@ class LokyExecutor(Executor):
             # on Ctrl-C joblib reports the batches it drops; the interrupt message says it
             warnings.filterwarnings("ignore", message=".*successfully executed",
                                     category=UserWarning)
+            # loky replaces a worker that grew by more than ~300 MB between tasks (its leak
+            # guard) — the one that solved a Capytaine database; the tasks it held are re-run
+            # and no result is lost, so the warning would only alarm
+            warnings.filterwarnings("ignore", message="A worker stopped while some jobs",
+                                    category=UserWarning)
             yield from self._parallel(call(spec, item) for item in items)
 
     def close(self) -> None:
