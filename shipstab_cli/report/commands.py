@@ -55,6 +55,12 @@ def plot(path: str, output: str | None) -> None:
     p = Path(path)
     if not p.exists():
         _fail(f"{path}: no such file or directory")
+    if p.is_dir():
+        from ..sweep.lock import busy_message
+
+        busy = busy_message(p)
+        if busy:
+            _fail(busy)
     try:
         if p.is_dir():
             if output is not None:
@@ -80,7 +86,8 @@ def plot(path: str, output: str | None) -> None:
     except ReportInputError as exc:
         _fail(str(exc))
     except OSError as exc:
-        _fail(f"cannot write the figure: {exc.strerror or exc}")
+        where = f" {exc.filename}" if exc.filename else ""
+        _fail(f"cannot write the figure{where}: {exc.strerror or exc}")
     for w in written:
         click.echo(f"wrote {w}")
 
@@ -99,9 +106,13 @@ def report(directory: str, output: str | None, case_file: str | None) -> None:
     Case summary, hydrostatics, GZ curves, capsize boundary, cell table, time to capsize,
     settings and provenance. The HTML embeds its figures and style: it needs no network.
     """
+    from ..sweep.lock import busy_message
     from .html import write_report
     from .tables import ReportInputError
 
+    busy = busy_message(directory)
+    if busy:
+        _fail(busy)
     cmd = ["shipstab", "report", directory]
     if output is not None:
         cmd += ["-o", output]
@@ -113,6 +124,7 @@ def report(directory: str, output: str | None, case_file: str | None) -> None:
     except ReportInputError as exc:
         _fail(str(exc))
     except OSError as exc:
-        _fail(f"cannot write the report: {exc.strerror or exc}")
+        where = f" {exc.filename}" if exc.filename else ""
+        _fail(f"cannot write the report{where}: {exc.strerror or exc}")
     click.echo(f"wrote {html_path}")
     click.echo(f"wrote {md_path}")

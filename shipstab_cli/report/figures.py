@@ -76,9 +76,16 @@ def _new_figure(width: float, height: float) -> Figure:
 
 
 def _save(fig: Figure, out: Path) -> Path:
+    """Render ``fig`` as PNG and write it atomically (no half-written figure on a full disk)."""
+    import io
+
+    from ..results.parquet_io import write_file_atomic
+
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=DPI, format="png", facecolor="white",
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=DPI, format="png", facecolor="white",
                 metadata={"Software": f"shipstab {__version__} (matplotlib)"})
+    write_file_atomic(out, buf.getvalue())
     return out
 
 

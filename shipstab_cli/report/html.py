@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from .. import __version__
+from ..results.parquet_io import write_file_atomic
 from ..results.verdicts import (
     FAIL,
     NO_VERDICT,
@@ -525,6 +526,6 @@ def write_report(directory: str | Path, out_html: str | Path | None = None, case
     _provenance(doc, sweep, case_obj, command_line or _default_command_line())
 
     html_text = _render_html(doc)
-    html_path.write_text(html_text, encoding="utf-8")
-    md_path.write_text(_render_md(doc, fig_dir), encoding="utf-8")
+    write_file_atomic(html_path, html_text)
+    write_file_atomic(md_path, _render_md(doc, fig_dir))
     return html_path, md_path

@@ -19,6 +19,7 @@ three.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -32,7 +33,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 __all__ = ["PANDAS_KEYS", "provenance_attrs", "strict_json_dumps", "strict_json_value",
-           "write_table_atomic"]
+           "write_file_atomic", "write_table_atomic"]
 
 #: Key-value metadata keys that :func:`write_table_atomic` generates itself (pyarrow's pandas
 #: metadata, whose ``"attributes"`` field pyarrow >= 22 restores as ``DataFrame.attrs``, and
@@ -168,7 +169,10 @@ def write_table_atomic(
     raw["pandas"] = _pandas_metadata(arrow, attrs)
     raw["PANDAS_ATTRS"] = json.dumps(attrs, allow_nan=False).encode()
     arrow = arrow.replace_schema_metadata(raw)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as exc:  # no permission, a vanished or read-only directory
+        raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from exc
     try:
         with os.fdopen(fd, "wb") as fh:
             pq.write_table(arrow, fh)
@@ -176,6 +180,37 @@ def write_table_atomic(
             os.fsync(fh.fileno())
         os.chmod(tmp, 0o644)  # mkstemp makes 0600; results are meant to be shared
         os.replace(tmp, target)
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            Path(tmp).unlink(missing_ok=True)
+        # name the file the caller asked for (Arrow's write errors carry no file name)
+        raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from exc
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_file_atomic(path: str | os.PathLike[str], data: bytes | str) -> None:
+    """Write ``data`` (text as UTF-8) to ``path`` through a temporary file in the same
+    directory and a rename: a reader never sees a half-written file, a failure (no space, no
+    permission) leaves nothing behind. Raises ``OSError`` naming ``path``."""
+    target = Path(path)
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from exc
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(raw)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            Path(tmp).unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            raise OSError(exc.errno, exc.strerror or str(exc), str(target)) from exc
         raise

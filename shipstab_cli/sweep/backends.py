@@ -5,8 +5,9 @@ results as they finish (so the caller can write each batch's part file at once).
 the dask client) lives as long as the executor, so workers, their numba code and their
 prepared loading conditions are reused across calls (the rounds of an adaptive sweep).
 
-* ``loky``: ``joblib.Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered")``,
-  items dispatched lazily (two per worker ahead). ``jobs == 1`` runs in this process.
+* ``loky``: loky's ``ProcessPoolExecutor(max_workers=jobs)`` (the pool joblib uses), items
+  submitted lazily (two per worker ahead), joblib's thread limits in the workers, a watchdog
+  in each worker that ends it when this process dies. ``jobs == 1`` runs in this process.
 * ``dask``: ``dask.distributed.Client(address)`` for an existing scheduler, or a
   ``LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True)`` started (and closed)
   here. The spec is scattered to every worker once; each item is one future. Workers must
@@ -16,12 +17,21 @@ prepared loading conditions are reused across calls (the rounds of an adaptive s
 from __future__ import annotations
 
 import logging
+import os
 import warnings
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-__all__ = ["BackendError", "DaskExecutor", "Executor", "LokyExecutor", "make_executor"]
+__all__ = ["BackendError", "DaskExecutor", "Executor", "LokyExecutor", "WorkerLostError",
+           "make_executor"]
+
+
+# loky retires a worker that grew by more than ~300 MB between tasks (its leak guard) — the
+# one that solved a Capytaine database — and warns from its manager thread; the tasks it held
+# go to the other workers and nothing is lost, so the warning would only alarm.
+warnings.filterwarnings("ignore", message="A worker stopped while some jobs",
+                        category=UserWarning)
 
 
 class BackendError(RuntimeError):
@@ -38,8 +48,8 @@ class Executor(ABC):
                       items: Iterable[Any]) -> Iterator[Any]:
         """Yield ``fn(spec, item)`` for every item, as each finishes."""
 
-    def close(self) -> None:  # noqa: B027 - a no-op by default: not every backend starts any
-        """Stop the workers this executor started."""
+    def close(self, kill: bool = False) -> None:  # noqa: B027 - no-op: not every backend
+        """Stop the workers this executor started (``kill``: at once, after an interrupt)."""
 
     def __enter__(self) -> Executor:
         return self
@@ -48,35 +58,109 @@ class Executor(ABC):
         self.close()
 
 
+class WorkerLostError(RuntimeError):
+    """A worker process died mid-batch (killed by the OOM killer or a signal, a segfault).
+
+    ``in_flight`` are the items (batches) that were running or queued when it died; every
+    batch that had finished before is kept by the caller.
+    """
+
+    def __init__(self, reason: str, in_flight: list[Any]):
+        self.reason = reason
+        self.in_flight = in_flight
+        super().__init__(reason)
+
+
+def _worker_env(jobs: int) -> dict[str, str]:
+    """Thread limits for the worker processes: cpu_count // jobs threads for OpenMP, BLAS and
+    the rest (joblib's loky defaults, so the numbers — a Capytaine solve — do not change)."""
+    from joblib import cpu_count
+
+    try:
+        from joblib._parallel_backends import LokyBackend
+
+        names = list(LokyBackend.MAX_NUM_THREADS_VARS)
+    except (ImportError, AttributeError):  # pragma: no cover - a joblib without it
+        names = ["OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                 "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMBA_NUM_THREADS",
+                 "NUMEXPR_NUM_THREADS"]
+    default = str(max(cpu_count() // jobs, 1))
+    env = {name: os.environ.get(name, default) for name in names}
+    env.setdefault("ENABLE_IPC", os.environ.get("ENABLE_IPC", "1"))
+    return env
+
+
 class LokyExecutor(Executor):
-    """joblib with the loky backend (``jobs`` processes; in-process for ``jobs == 1``)."""
+    """loky's process pool (``jobs`` processes; in this process for ``jobs == 1``).
+
+    Items are submitted lazily, two per worker ahead. Each worker runs
+    :func:`~shipstab_cli.sweep.worker.watch_parent` first: it exits within a second of this
+    process's death, however that came (SIGKILL included). :meth:`close` after an interrupt
+    kills the workers at once; a worker that dies mid-batch raises :class:`WorkerLostError`.
+    """
 
     def __init__(self, jobs: int):
-        from joblib import Parallel
-
         self.jobs = jobs
-        self._parallel = Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered",
-                                  batch_size=1, pre_dispatch="2*n_jobs")
-        self._parallel.__enter__()
+        self._pool: Any = None
+        if jobs > 1:
+            from joblib.externals.loky import ProcessPoolExecutor
+
+            from .worker import watch_parent
+
+            self._pool = ProcessPoolExecutor(max_workers=jobs, initializer=watch_parent,
+                                             initargs=(os.getpid(), False),
+                                             env=_worker_env(jobs))
 
     def map_unordered(self, fn: Callable[[Any, Any], Any], spec: Any,
                       items: Iterable[Any]) -> Iterator[Any]:
-        from joblib import delayed
+        if self._pool is None:
+            for item in items:
+                yield fn(spec, item)
+            return
+        from concurrent.futures import FIRST_COMPLETED, wait
 
-        call = delayed(fn)
-        with warnings.catch_warnings():
-            # on Ctrl-C joblib reports the batches it drops; the interrupt message says it
-            warnings.filterwarnings("ignore", message=".*successfully executed",
-                                    category=UserWarning)
-            # loky replaces a worker that grew by more than ~300 MB between tasks (its leak
-            # guard) — the one that solved a Capytaine database; the tasks it held are re-run
-            # and no result is lost, so the warning would only alarm
-            warnings.filterwarnings("ignore", message="A worker stopped while some jobs",
-                                    category=UserWarning)
-            yield from self._parallel(call(spec, item) for item in items)
+        from joblib.externals.loky.process_executor import BrokenProcessPool
 
-    def close(self) -> None:
-        self._parallel.__exit__(None, None, None)
+        todo = iter(items)
+        pending: dict[Any, Any] = {}
+
+        def top_up() -> None:
+            while len(pending) < 2 * self.jobs:
+                item = next(todo, _END)
+                if item is _END:
+                    return
+                pending[self._pool.submit(fn, spec, item)] = item
+
+        try:
+            top_up()
+            while pending:
+                done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+                for future in done:
+                    item = pending.pop(future)
+                    try:
+                        result = future.result()
+                    except BrokenProcessPool as exc:
+                        lost = [item, *pending.values()]
+                        pending.clear()
+                        raise WorkerLostError(_first_line(exc), lost) from None
+                    yield result
+                top_up()
+        finally:
+            for future in pending:
+                future.cancel()
+
+    def close(self, kill: bool = False) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, kill_workers=kill)
+            self._pool = None
+
+
+_END = object()
+
+
+def _first_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text or type(exc).__name__
 
 
 class DaskExecutor(Executor):
@@ -104,6 +188,12 @@ class DaskExecutor(Executor):
             self.close()
             where = f"the dask scheduler at {scheduler}" if scheduler else "a dask LocalCluster"
             raise BackendError(f"cannot connect to {where}: {exc}") from None
+        if self._cluster is not None:
+            # workers of our own LocalCluster end with this process (SIGKILL included);
+            # those of an external scheduler are not ours to stop
+            from .dask_plugin import ParentWatch
+
+            self._client.register_plugin(ParentWatch(os.getpid()), name="shipstab-watch")
         self.jobs = max(1, sum(self._client.nthreads().values()))
         self._spec_key: Any = None
         self._spec_future: Any = None
@@ -126,7 +216,7 @@ class DaskExecutor(Executor):
                 future.cancel()
             pending.clear()
 
-    def close(self) -> None:
+    def close(self, kill: bool = False) -> None:
         client = getattr(self, "_client", None)
         if client is not None:
             client.close()

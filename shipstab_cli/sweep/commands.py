@@ -8,6 +8,7 @@ stderr and exits with status 2 before anything is written.
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from pathlib import Path
 from typing import Any
@@ -16,7 +17,17 @@ import click
 import numpy as np
 
 EXIT_INPUT = 2
-EXIT_INTERRUPTED = 130
+EXIT_FAILED = 1
+EXIT_INTERRUPTED = 130  # 128 + SIGINT
+EXIT_TERMINATED = 143  # 128 + SIGTERM
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C: the workers stop, the finished batches stay."""
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    raise _Terminated()
 
 __all__ = ["boundary", "export", "sweep"]
 
@@ -101,6 +112,7 @@ def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | No
     from ..api import sweep as api_sweep
     from ..case import CaseError
     from .backends import BackendError
+    from .engine import SweepWorkerError, SweepWriteError
     from .presets import PresetError, grid_changes
     from .progress import format_seconds
     from .store import StoreError
@@ -136,21 +148,33 @@ def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | No
                    f"each; {n_jobs} job(s), {backend}"
                    + (f", preset {chosen.name}" if chosen else ""), err=True)
 
+    out = output if output is not None else str(Path("out") / case.name)
+    again = (f"shipstab sweep {case_file} -o {out} --resume"
+             + (f" --preset {preset}" if preset else "") + (" --adaptive" if adaptive else ""))
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         res = api_sweep(case, preset=preset, jobs=n_jobs, out=output, resume=resume,
                         force=force, adaptive=adaptive, backend=backend, scheduler=scheduler,
                         batch_size=batch_size, progress=mode, on_start=announce)
     except CaseError as exc:
         _fail([str(i) for i in exc.issues])
+    except SweepWriteError as exc:
+        _fail(f"{exc.directory}: cannot write {exc.path} ({exc.reason}); the runs finished "
+              f"so far are kept: free the space or fix the permission, then continue with "
+              f"{again}")
+    except SweepWorkerError as exc:
+        click.echo(f"{str(exc).split('. The batches')[0]}. The batches finished before are "
+                   f"kept: continue with {again}", err=True)
+        sys.exit(EXIT_FAILED)
     except (PresetError, StoreError, BackendError) as exc:
         _fail(getattr(exc, "lines", None) or str(exc))
-    except KeyboardInterrupt:
-        out = output if output is not None else str(Path("out") / case.name)
-        click.echo(f"\ninterrupted: finished batches are saved in {out}; continue with "
-                   f"shipstab sweep {case_file} -o {out} --resume"
-                   + (f" --preset {preset}" if preset else "")
-                   + (" --adaptive" if adaptive else ""), err=True)
-        sys.exit(EXIT_INTERRUPTED)
+    except KeyboardInterrupt as exc:
+        how = "terminated (SIGTERM)" if isinstance(exc, _Terminated) else "interrupted"
+        click.echo(f"\n{how}: the finished batches are saved in {out}; continue with "
+                   f"{again}", err=True)
+        sys.exit(EXIT_TERMINATED if isinstance(exc, _Terminated) else EXIT_INTERRUPTED)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     summary = res.summary
     extra = f", {summary.n_resumed} resumed" if summary.n_resumed else ""
     share = (f" ({100.0 * summary.n_tasks / summary.n_grid:.0f} % of the full grid's "
@@ -193,8 +217,12 @@ def boundary(directory: str, quiet: bool) -> None:
     from ..results.parquet_io import write_table_atomic
     from ..results.stats import boundary_table, cell_table
     from .engine import gm_function
+    from .lock import busy_message
     from .store import read_columns, read_metadata
 
+    busy = busy_message(directory)
+    if busy:
+        _fail(busy)
     runs_path = Path(directory) / "runs.parquet"
     if not runs_path.is_file():
         _fail(f"{directory}: no runs.parquet (not a sweep's output, or the sweep has not "
@@ -238,9 +266,13 @@ def boundary(directory: str, quiet: bool) -> None:
 def export(directory: str, as_csv: bool, as_xlsx: bool, output: str | None) -> None:
     """Export the tables of DIR for spreadsheets."""
     from ..results.export import ExportError, export_csv, export_xlsx
+    from .lock import busy_message
 
     if as_csv == as_xlsx:
         _fail("give one of --csv or --xlsx")
+    busy = busy_message(directory)
+    if busy:
+        _fail(busy)
     try:
         if as_csv:
             written = export_csv(Path(directory), Path(output) if output else None)

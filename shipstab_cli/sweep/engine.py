@@ -12,11 +12,13 @@ with other jobs or another backend.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import math
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -26,14 +28,14 @@ from ..results.parquet_io import write_table_atomic
 from ..results.schema import RUN_KEY, settings_json
 from ..results.stats import boundary_table, cell_table
 from .adaptive import SeriesPlan
-from .backends import Executor, make_executor
+from .backends import Executor, WorkerLostError, make_executor
 from .progress import Progress
-from .store import OutputDir, sort_unique
+from .store import OutputDir, StoreError, sort_unique
 from .tasks import Task, auto_batch_size, make_batches, series_of, task_matrix
 from .worker import WorkerSpec, run_batch, warm
 
-__all__ = ["SweepOptions", "SweepSummary", "gm_function", "resolved_settings", "run_sweep",
-           "table_metadata", "write_results"]
+__all__ = ["SweepOptions", "SweepSummary", "SweepWorkerError", "SweepWriteError",
+           "gm_function", "resolved_settings", "run_sweep", "table_metadata", "write_results"]
 
 
 @dataclass
@@ -143,9 +145,9 @@ class _Runner:
             self.executor = make_executor(o.backend, o.jobs, o.scheduler)
         return self.executor
 
-    def close(self) -> None:
+    def close(self, kill: bool = False) -> None:
         if self.executor is not None:
-            self.executor.close()
+            self.executor.close(kill=kill)
             self.executor = None
 
     def _warn(self, text: str) -> None:
@@ -171,7 +173,9 @@ class _Runner:
                     self.progress.message(f"  KG {res.kg:g} m ready in {res.seconds:.1f} s")
 
     def run(self, tasks: list[Task]) -> list[dict[str, Any]]:
-        """Run ``tasks``; return their rows (also written to part files as batches finish)."""
+        """Run ``tasks``, writing each batch's rows to a part file as it finishes. An adaptive
+        sweep gets back the rows' coordinates and outcomes (its plans need them); a grid sweep
+        gets ``[]`` and keeps nothing per row here (its tables are read from the part files)."""
         if not tasks:
             return []
         ex = self._executor()
@@ -180,6 +184,7 @@ class _Runner:
         size = self.options.batch_size or auto_batch_size(len(tasks), ex.jobs, sim.duration,
                                                           sim.time_step)
         rows: list[dict[str, Any]] = []
+        keep_rows = self.options.adaptive
         self.progress.start_runs()
         for res in ex.map_unordered(run_batch, self.spec, make_batches(tasks, size)):
             self.out.write_part(res.rows, self.metadata)
@@ -187,27 +192,107 @@ class _Runner:
             for w in res.warnings:
                 if w not in self.warned:
                     self._warn(w)
-            rows.extend({k: r[k] for k in ("kg_m", "hs_m", "tp_s", "realisation", "outcome")}
-                        for r in res.rows)
+            if keep_rows:
+                rows.extend({k: r[k] for k in ("kg_m", "hs_m", "tp_s", "realisation",
+                                               "outcome")} for r in res.rows)
             self.progress.add(len(res.rows), sum(r["outcome"] == "capsize" for r in res.rows))
         return rows
 
 
+class SweepWriteError(StoreError):
+    """A write into the output directory failed mid-sweep (no space, no permission, a
+    read-only or vanished directory). ``path`` is what could not be written, ``reason`` the
+    system's words; every batch finished before is kept, and a resume continues."""
+
+    def __init__(self, directory: Path, path: str, reason: str):
+        self.directory, self.path, self.reason = directory, path, reason
+        super().__init__(f"{directory}: cannot write {path} ({reason}); the runs finished so "
+                         "far are kept: free the space or fix the permission, then resume "
+                         "the sweep")
+
+
+class SweepWorkerError(RuntimeError):
+    """A worker process died mid-sweep; the batches finished before it are kept."""
+
+    def __init__(self, directory: Path, reason: str, batches: list[Any]):
+        self.directory, self.reason, self.batches = directory, reason, batches
+        what = "; ".join(_describe_batch(b) for b in batches[:4]) + (
+            f"; and {len(batches) - 4} more batch(es)" if len(batches) > 4 else "")
+        super().__init__(f"{directory}: a worker process died ({reason}) while running or "
+                         f"holding: {what}. The batches finished before are kept; resume the "
+                         "sweep to run the rest")
+
+
+def _describe_batch(batch: Any) -> str:
+    tasks = getattr(batch, "tasks", [])
+    if not tasks:
+        return str(batch)
+    seas = sorted({(t.hs, t.tp) for t in tasks})
+    sea = ", ".join(f"Hs {h:g} m Tp {p:.3g} s" for h, p in seas[:2]) + (
+        ", ..." if len(seas) > 2 else "")
+    return f"KG {tasks[0].kg:g} m, {sea}, {len(tasks)} run(s)"
+
+
 def run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
               preset: Any = None, announce: Callable[[], None] | None = None) -> SweepSummary:
-    """Run (or resume) the sweep of ``case`` into ``out``; ``announce()`` is called once the
-    output directory has passed its checks, before anything is written.
+    """Run (or resume) the sweep of ``case`` into ``out``, holding the directory's lock
+    (:mod:`~shipstab_cli.sweep.lock`) throughout; ``announce()`` is called once the output
+    directory has passed its checks, before anything is written.
 
     Raises :class:`~shipstab_cli.sweep.store.StoreError` before writing anything if the
-    directory cannot be used, :class:`~shipstab_cli.sweep.backends.BackendError` if the
-    backend cannot start; ``KeyboardInterrupt`` leaves the finished part files for a resume.
+    directory cannot be used (another sweep running there among the reasons),
+    :class:`~shipstab_cli.sweep.backends.BackendError` if the backend cannot start,
+    :class:`SweepWriteError` when a write fails mid-sweep and :class:`SweepWorkerError` when a
+    worker process dies (both keep the finished batches for a resume); ``KeyboardInterrupt``
+    kills the workers at once and leaves the finished part files for a resume.
     """
+    from .lock import DirectoryBusyError, hold
+
+    created = not out.path.exists()
+    if not created and not out.path.is_dir():
+        raise StoreError(f"{out.path}: exists and is not a directory")
+    try:
+        out.path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StoreError(f"{out.path}: cannot create the output directory "
+                         f"({exc.strerror or exc})") from None
+    try:
+        with hold(out.path) as claim:
+            return _run_sweep(case, ship, out, options, preset, announce, claim)
+    except DirectoryBusyError as exc:
+        raise StoreError(str(exc)) from None
+    except OSError as exc:
+        where = exc.filename or "the results"
+        raise SweepWriteError(out.path, str(where), exc.strerror or str(exc)) from None
+    except WorkerLostError as exc:
+        raise SweepWorkerError(out.path, exc.reason, exc.in_flight) from None
+    finally:
+        _tidy_new_directory(out.path, created)
+
+
+def _tidy_new_directory(path: Path, created: bool) -> None:
+    """Remove a directory this sweep created if it holds nothing but the lock file (the
+    sweep stopped before writing anything)."""
+    from .lock import LOCK_NAME
+
+    if not created:
+        return
+    with contextlib.suppress(OSError):
+        if {p.name for p in path.iterdir()} <= {LOCK_NAME}:
+            (path / LOCK_NAME).unlink(missing_ok=True)
+            path.rmdir()
+
+
+def _run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
+               preset: Any, announce: Callable[[], None] | None,
+               claim: Callable[[], Any]) -> SweepSummary:
     t0 = time.perf_counter()
     settings = resolved_settings(case, preset, options.adaptive)
     shash = settings_hash(settings)
     keep = out.check(case.name, case.sha256, shash, resume=options.resume, force=options.force)
     grid = task_matrix(case)
-    done = out.finished_rows() if keep else None
+    rejected: list[str] = []  # files set aside by finished_rows (unreadable, not this sweep's)
+    done = out.finished_rows(case.sha256, shash, rejected) if keep else None
     done_keys = _keys(done) if done is not None else set()
     n_resumed = len(done_keys)
     n_done_caps = int(np.sum(done["outcome"] == "capsize")) if done is not None else 0
@@ -215,6 +300,7 @@ def run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
     # the backend starts (or fails, as bad input) before anything is written
     executor = (make_executor(options.backend, options.jobs, options.scheduler)
                 if options.adaptive or pending else None)
+    claim()  # the checks passed: this sweep now names itself in the lock file
     if announce is not None:
         announce()
     manifest = {"shipstab_version": __version__, "case_name": case.name,
@@ -236,6 +322,8 @@ def run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
         progress.message(f"resuming: {n_resumed} run(s) already done in {out.path}")
     spec = WorkerSpec(shash, case, options.use_cache)
     runner = _Runner(case, out, options, spec, meta, progress, executor)
+    for text in rejected:
+        runner._warn(text)  # printed through progress, and in SweepSummary.warnings
     try:
         if options.adaptive:
             plans = [SeriesPlan(case.loading.kg, hs, tp, case.simulation.realisations)
@@ -263,10 +351,16 @@ def run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
         else:
             runner.run(pending)
             task_keys = {(t.kg, t.hs, t.tp, t.realisation) for t in grid}
+    except BaseException:
+        runner.close(kill=True)  # interrupted or failed: stop the workers now
+        raise
     finally:
         runner.close()
         progress.close()
-    runs = out.finished_rows()
+    rejected.clear()
+    runs = out.finished_rows(case.sha256, shash, rejected, rerun=False)
+    for text in rejected:
+        runner._warn(text)
     if task_keys is not None:
         keys = list(zip(*(runs[k].tolist() for k in RUN_KEY), strict=True))
         mask = np.array([(a, b, c, int(d)) in task_keys for a, b, c, d in keys], dtype=bool)

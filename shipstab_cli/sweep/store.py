@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 import pyarrow as pa
+import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from ..results.parquet_io import strict_json_dumps, write_table_atomic
@@ -47,6 +48,7 @@ __all__ = ["OutputDir", "StoreError", "read_columns", "read_metadata"]
 
 MANIFEST = "sweep.json"
 PARTS = "parts"
+REJECTED = "rejected"
 TABLES = ("runs.parquet", "cells.parquet", "boundary.parquet")
 EXPORTS = ("runs.csv", "cells.csv", "boundary.csv", "metadata.json", "results.xlsx")
 
@@ -184,14 +186,21 @@ class OutputDir:
         :func:`~shipstab_cli.results.parquet_io.strict_json_value`); ``manifest`` itself is
         not changed."""
         text = strict_json_dumps(manifest, indent=2, sort_keys=True) + "\n"
-        fd, tmp = tempfile.mkstemp(dir=self.path, prefix=".sweep.json.", suffix=".tmp")
+        try:
+            fd, tmp = tempfile.mkstemp(dir=self.path, prefix=".sweep.json.", suffix=".tmp")
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror or str(exc), str(self.manifest_path)) from exc
         try:
             with os.fdopen(fd, "w") as fh:
                 fh.write(text)
             os.chmod(tmp, 0o644)
             os.replace(tmp, self.manifest_path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
+        except BaseException as exc:
+            with contextlib.suppress(OSError):
+                Path(tmp).unlink(missing_ok=True)
+            if isinstance(exc, OSError):
+                raise OSError(exc.errno, exc.strerror or str(exc),
+                              str(self.manifest_path)) from exc
             raise
 
     def read_manifest(self) -> dict[str, Any]:
@@ -212,29 +221,141 @@ class OutputDir:
 
     # -- reading -------------------------------------------------------------------------------
 
-    def finished_rows(self) -> dict[str, np.ndarray]:
+    def finished_rows(self, case_sha256: str | None = None, settings_sha256: str | None = None,
+                      warnings: list[str] | None = None, *,
+                      rerun: bool = True) -> dict[str, np.ndarray]:
         """Every run finished so far (``runs.parquet`` and part files), deduplicated by task
-        coordinates and sorted by them."""
-        tables = []
+        coordinates (the first of ``runs.parquet``, then the part files by name, kept) and
+        sorted by them.
+
+        A file that cannot be read, or (given ``case_sha256`` / ``settings_sha256``) whose
+        metadata names another case or other settings, is not used: it is moved to
+        ``parts/rejected/`` (kept when the part files are removed) and a one-line warning
+        naming it and why is appended to ``warnings``. Its runs are then missing, so a sweep
+        runs them again; ``rerun=False`` (the last read, after the runs) says instead that
+        they are missing from the tables until the sweep is resumed.
+
+        Memory: the files are read as Arrow tables; only the key columns become numpy arrays
+        for the sort, and each column is then taken in order and converted on its own (text
+        through a dictionary of its distinct values, no Python string per row), so the rows
+        are held about once in Arrow and once as the returned columns, never more.
+        """
         runs = self.path / "runs.parquet"
         sources = ([runs] if runs.is_file() else []) + sorted(self.parts.glob("part-*.parquet"))
+        tables = []
         for src in sources:
-            try:
-                tables.append(pq.read_table(src))
-            except (OSError, pa.ArrowException):
-                # a part file is renamed into place whole; an unreadable one is dropped and
-                # its tasks run again
-                with contextlib.suppress(OSError):
-                    src.unlink()
+            table, why = _read_runs(src, case_sha256, settings_sha256)
+            if table is None:
+                text = self._reject(src, why, rerun)
+                if warnings is not None:
+                    warnings.append(text)
+                continue
+            tables.append(table)
         if not tables:
             return empty_columns(RUN_COLUMNS)
-        table = pa.concat_tables([t.replace_schema_metadata(None) for t in tables],
-                                 promote_options="default")
-        return sort_unique(table_to_columns(table))
+        return _assemble(tables)
+
+    def _reject(self, src: Path, why: str, rerun: bool) -> str:
+        """Move ``src`` to ``parts/rejected/`` (deleted if it cannot be moved); the warning."""
+        target_dir = self.parts / REJECTED
+        target = target_dir / src.name
+        try:
+            target_dir.mkdir(parents=True, exist_ok=True)
+            if target.exists():
+                target = target_dir / f"{src.stem}-{uuid.uuid4().hex[:8]}{src.suffix}"
+            os.replace(src, target)
+            where = f"moved to {target_dir}/"
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                src.unlink()
+            where = f"deleted (it could not be moved aside: {exc.strerror or exc})"
+        then = ("its runs will be run again" if rerun else
+                "its runs are missing from the tables (resume the sweep to run them)")
+        return f"{src}: {why}; {where}, {then}"
 
     def remove_parts(self) -> None:
-        """Drop the part files (once ``runs.parquet`` holds their rows)."""
-        shutil.rmtree(self.parts, ignore_errors=True)
+        """Drop the part files (once ``runs.parquet`` holds their rows), and ``parts/`` with
+        them unless ``parts/rejected/`` holds files set aside by :meth:`finished_rows`."""
+        rejected = self.parts / REJECTED
+        keep = rejected.is_dir() and any(rejected.iterdir())
+        if not keep:
+            shutil.rmtree(self.parts, ignore_errors=True)
+            return
+        for entry in self.parts.iterdir():
+            if entry == rejected:
+                continue
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry, ignore_errors=True)
+            else:
+                with contextlib.suppress(OSError):
+                    entry.unlink()
+
+
+def _one_line(text: str, limit: int = 240) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _read_runs(src: Path, case_sha256: str | None,
+               settings_sha256: str | None) -> tuple[pa.Table | None, str]:
+    """(the runs of ``src`` without its metadata, "") or (None, why it is not used)."""
+    try:
+        with pq.ParquetFile(src) as pf:
+            raw = pf.schema_arrow.metadata or {}
+            meta = {k.decode(errors="replace"): v.decode(errors="replace")
+                    for k, v in raw.items()}
+            theirs = meta.get("case_sha256")
+            if case_sha256 is not None and theirs != case_sha256:
+                named = f"case SHA-256 {theirs[:12]}" if theirs else "no case SHA-256"
+                return None, (f"holds runs of another case ({named} in its metadata, this "
+                              f"sweep's is {case_sha256[:12]})")
+            theirs = meta.get("settings_sha256")
+            if settings_sha256 is not None and theirs != settings_sha256:
+                named = f"settings SHA-256 {theirs[:12]}" if theirs else "no settings SHA-256"
+                return None, (f"holds runs of this case with other settings ({named} in its "
+                              f"metadata, this sweep's is {settings_sha256[:12]})")
+            missing = [k for k in RUN_COLUMNS if k not in pf.schema_arrow.names]
+            if missing:
+                return None, f"unreadable (no column {', '.join(missing)})"
+            table = pf.read()
+    except (OSError, pa.ArrowException) as exc:
+        return None, f"unreadable ({_one_line(f'{type(exc).__name__}: {exc}')})"
+    return table.replace_schema_metadata(None), ""
+
+
+def _assemble(tables: list[pa.Table]) -> dict[str, np.ndarray]:
+    """The rows of ``tables`` (emptied on the way) as numpy columns, sorted and deduplicated
+    as :func:`sort_unique` does, without a second whole copy of the rows at any time."""
+    table = pa.concat_tables(tables, promote_options="default")
+    tables.clear()
+    if table.num_rows == 0:
+        return table_to_columns(table)
+    idx = _unique_order([_numpy(table.column(k)) for k in RUN_KEY])
+    columns = dict(zip(table.column_names, table.columns, strict=True))
+    del table  # the columns are now referenced by ``columns`` only: each is freed once taken
+    out: dict[str, np.ndarray] = {}
+    for name in list(columns):
+        out[name] = _taken(columns.pop(name), idx)
+    return out
+
+
+def _numpy(col: pa.ChunkedArray) -> np.ndarray:
+    """A numeric Arrow column as numpy, as :func:`table_to_columns` converts it."""
+    return col.to_numpy(zero_copy_only=False)
+
+
+def _taken(col: pa.ChunkedArray, idx: np.ndarray) -> np.ndarray:
+    """Rows ``idx`` of ``col`` as numpy: the values :func:`table_to_columns` gives for them
+    (text as a ``str`` array, a null as ``"None"``), built from the column's distinct values."""
+    if not (pa.types.is_string(col.type) or pa.types.is_large_string(col.type)):
+        return _numpy(col)[idx]
+    taken = col.take(pa.array(idx)).combine_chunks()
+    if taken.null_count:
+        taken = pc.fill_null(taken, "None")
+    encoded = pc.dictionary_encode(taken)
+    del taken
+    values = np.array(encoded.dictionary.to_pylist(), dtype=str)
+    return values[encoded.indices.to_numpy(zero_copy_only=False)]
 
 
 def _load_manifest(path: Path) -> Any:
@@ -248,13 +369,20 @@ def sort_unique(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     n = len(columns["kg_m"])
     if n == 0:
         return columns
-    keys = [columns[k] for k in reversed(RUN_KEY)]
-    order = np.lexsort(keys)
-    sorted_keys = [k[order] for k in reversed(keys)]
+    idx = _unique_order([columns[k] for k in RUN_KEY])
+    return {name: col[idx] for name, col in columns.items()}
+
+
+def _unique_order(keys: list[np.ndarray]) -> np.ndarray:
+    """Indices that sort rows by the key columns ``keys`` (first key first, stable), the
+    first row of any run of equal keys only."""
+    n = len(keys[0])
+    order = np.lexsort(keys[::-1])
     keep = np.ones(n, dtype=bool)
     same = np.ones(n - 1, dtype=bool)
-    for k in sorted_keys:
-        same &= k[1:] == k[:-1]
+    for k in keys:
+        sk = k[order]
+        same &= sk[1:] == sk[:-1]
+        del sk
     keep[1:] = ~same
-    idx = order[keep]
-    return {name: col[idx] for name, col in columns.items()}
+    return order[keep]

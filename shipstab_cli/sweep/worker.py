@@ -12,7 +12,10 @@ A loading condition that cannot be prepared, or a run that raises, gives ``diver
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import signal
 import threading
 import time
 from collections import OrderedDict
@@ -23,7 +26,7 @@ import numpy as np
 
 from .tasks import Batch, Task
 
-__all__ = ["BatchResult", "WarmResult", "WorkerSpec", "run_batch", "warm"]
+__all__ = ["BatchResult", "WarmResult", "WorkerSpec", "run_batch", "warm", "watch_parent"]
 
 _PREPARED_KEEP = 8
 
@@ -159,3 +162,64 @@ def warm(spec: WorkerSpec, kg: float) -> WarmResult:
         t0 = time.perf_counter()
         _, error = _state(spec).prepare(kg)
         return WarmResult(kg, time.perf_counter() - t0, error)
+
+
+# -- the end of the sweep's main process ends its workers --------------------------------------
+
+WATCH_INTERVAL_S = 0.5
+"""How often a worker looks whether the sweep's main process is still there (s)."""
+
+
+def _alive(pid: int) -> bool:
+    """True while process ``pid`` runs (a zombie — dead, not yet reaped — counts as gone)."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as fh:
+            state = fh.read().rsplit(b")", 1)[1].split()[0]
+        return state not in (b"Z", b"X")
+    except FileNotFoundError:
+        return False
+    except (OSError, IndexError):  # no /proc (not Linux): ask the kernel
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        except PermissionError:
+            return True
+        return True
+
+
+def watch_parent(main_pid: int, end_parent: bool = False) -> None:
+    """Start (once per process) a daemon thread that ends this worker when the sweep's main
+    process ``main_pid`` is gone — killed with SIGKILL it cannot stop its workers itself, and
+    idle loky or dask workers would otherwise linger for minutes, holding their memory.
+
+    ``end_parent``: also end this process's parent first (a dask nanny, which would otherwise
+    restart the worker). Checks every :data:`WATCH_INTERVAL_S`.
+    """
+    global _WATCHING
+    with _LOCK_WATCH:
+        if _WATCHING:
+            return
+        _WATCHING = True
+    parent = os.getppid()
+
+    def main_alive() -> bool:
+        # a loky worker is the main process's child: its parent changes the moment the main
+        # process dies (before anyone reaps it); a dask worker's parent is its nanny
+        if parent == main_pid and os.getppid() != main_pid:
+            return False
+        return _alive(main_pid)
+
+    def watch() -> None:
+        while main_alive():
+            time.sleep(WATCH_INTERVAL_S)
+        if end_parent and parent not in (main_pid, 1):
+            with contextlib.suppress(OSError):
+                os.kill(parent, signal.SIGKILL)
+        os._exit(70)  # EX_SOFTWARE: the sweep it served is gone
+
+    threading.Thread(target=watch, name="shipstab-parent-watch", daemon=True).start()
+
+
+_WATCHING = False
+_LOCK_WATCH = threading.Lock()
