@@ -1,20 +1,33 @@
-"""Peak memory of a sweep against its size: 500 and 5,000 very short runs.
+"""Peak memory of a sweep against its size (500 and 5,000 very short runs; 100,000 on demand),
+and the wall time of assembling its final tables.
 
 Runs ``shipstab sweep`` as a subprocess (``-j 2``, loky) on a 40 x 10 x 5 m box barge with
-3-second runs, and samples the resident set size (VmRSS, from /proc) of the sweep process and
-of every process below it (the loky workers) every 0.1 s. A sweep whose memory stays flat
-shows about the same peaks at 5,000 runs as at 500: the workers return rows only, the main
-process keeps counters only, and part files go to disk as batches finish.
+3-second runs (10 KG x 5 Hs x N realisations), and samples the resident set size (VmRSS, from
+/proc) of the sweep process and of every process below it (the loky workers) every 0.1 s. A
+sweep whose memory stays flat shows about the same peaks at 100,000 runs as at 500: the
+workers return rows only, the main process keeps counters only (a grid sweep no per-row
+objects), part files go to disk as batches finish, and the final tables are assembled from
+the part files without holding the rows twice.
 
-    .venv/bin/python bench/bench_sweep_memory.py [--runs 5000] [--jobs 2]
+Assembly: the time from the last batch to the tables written, i.e. from the progress line
+that counts the last run (the sweep's stderr is a pipe, so it writes plain progress lines)
+to the modification time of ``boundary.parquet``, the last table written. It covers closing
+the workers, reading runs.parquet and the part files (``OutputDir.finished_rows``) and
+``write_results`` (cells, boundary, three Parquet files). The main process's peak is given
+for the runs and for the assembly separately.
 
-Linux only (reads /proc).
+    .venv/bin/python bench/bench_sweep_memory.py                      # 500 and 5,000 runs
+    .venv/bin/python bench/bench_sweep_memory.py --runs 500 5000 100000   # ~10 min on 2 cores
+
+Run counts are multiples of 50. The sweep is the shipstab that ``python -m shipstab_cli``
+imports: set ``PYTHONPATH`` to another checkout to measure that one. Linux only (reads /proc).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -73,58 +86,87 @@ def _children(root: int) -> list[int]:
 
 
 def measure(n_realisations: int, jobs: int, folder: Path) -> dict[str, float]:
-    """Run one sweep; peak RSS (MB) of the main process, of one worker, and of the tree."""
+    """Run one sweep: wall time, assembly time (s), peak RSS (MB) of the main process during
+    the runs and during the assembly, of one worker, and of the whole tree."""
     case = folder / f"bench-{n_realisations}.yaml"
     case.write_text(CASE.format(n=n_realisations))
     out = folder / f"out-{n_realisations}"
+    n_total = 50 * n_realisations
     cmd = [sys.executable, "-m", "shipstab_cli.cli", "sweep", str(case), "-o", str(out),
-           "-j", str(jobs), "--quiet", "--force"]
+           "-j", str(jobs), "--force"]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd)
-    peaks = {"main": 0, "worker": 0, "total": 0}
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    peaks = {"main": 0, "main_assembly": 0, "worker": 0, "total": 0}
+    last_batch: list[float] = []  # time.time() of the progress line counting the last run
+    stderr: list[str] = []
     stop = threading.Event()
+
+    def read_progress() -> None:
+        assert proc.stderr is not None
+        for line in proc.stderr:
+            stderr.append(line)
+            if line.startswith(f"{n_total}/{n_total} "):
+                last_batch.append(time.time())
 
     def sample() -> None:
         while not stop.is_set():
             main = _rss_kb(proc.pid)
             workers = [_rss_kb(c) for c in _children(proc.pid)]
-            peaks["main"] = max(peaks["main"], main)
+            key = "main_assembly" if last_batch else "main"
+            peaks[key] = max(peaks[key], main)
             peaks["worker"] = max([peaks["worker"], *workers])
             peaks["total"] = max(peaks["total"], main + sum(workers))
             stop.wait(0.1)
 
-    thread = threading.Thread(target=sample, daemon=True)
-    thread.start()
+    threads = [threading.Thread(target=f, daemon=True) for f in (read_progress, sample)]
+    for t in threads:
+        t.start()
     rc = proc.wait()
     stop.set()
-    thread.join()
+    for t in threads:
+        t.join()
     wall = time.perf_counter() - t0
     if rc != 0:
+        sys.stderr.write("".join(stderr[-20:]))
         raise SystemExit(f"sweep failed with status {rc}")
     import pyarrow.parquet as pq
 
     n = pq.read_metadata(out / "runs.parquet").num_rows
-    return {"runs": n, "wall_s": wall, **{k: v / 1024.0 for k, v in peaks.items()}}
+    if n != n_total or not last_batch:
+        raise SystemExit(f"expected {n_total} runs and a last progress line, got {n} runs")
+    assembly = (out / "boundary.parquet").stat().st_mtime - last_batch[0]
+    shutil.rmtree(out, ignore_errors=True)
+    return {"runs": n, "wall_s": wall, "assembly_s": assembly,
+            **{k: v / 1024.0 for k, v in peaks.items()}}
 
 
 def main() -> None:
-    """Measure a tenth-size sweep, then the full one, and print both."""
+    """Measure the sweeps of the given sizes, smallest first, and print a line for each."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=5000, help="runs of the big sweep (x 50)")
+    ap.add_argument("--runs", type=int, nargs="+", default=[500, 5000], metavar="N",
+                    help="runs of each sweep, multiples of 50 (default: 500 5000)")
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
-    per_cell = max(1, args.runs // 50)
+    sizes = sorted(set(args.runs))
+    if any(n < 50 or n % 50 for n in sizes):
+        ap.error("--runs: multiples of 50 (10 KG x 5 Hs x realisations)")
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        rows = [measure(max(1, per_cell // 10), args.jobs, Path(tmp)),
-                measure(per_cell, args.jobs, Path(tmp))]
-    print(f"{'runs':>6s} {'wall s':>8s} {'runs/s':>7s} {'main MB':>8s} {'worker MB':>10s} "
-          f"{'tree MB':>8s}")
+        for n in sizes:
+            rows.append(measure(n // 50, args.jobs, Path(tmp)))
+            r = rows[-1]
+            print(f"  {r['runs']} runs done in {r['wall_s']:.1f} s", file=sys.stderr, flush=True)
+    print(f"{'runs':>7s} {'wall s':>8s} {'runs/s':>7s} {'main MB':>8s} {'assembly':>9s} "
+          f"{'worker MB':>10s} {'tree MB':>8s} {'assembly s':>11s}")
+    print(f"{'':>7s} {'':>8s} {'':>7s} {'(runs)':>8s} {'main MB':>9s}")
     for r in rows:
-        print(f"{r['runs']:6d} {r['wall_s']:8.1f} {r['runs'] / r['wall_s']:7.1f} "
-              f"{r['main']:8.1f} {r['worker']:10.1f} {r['total']:8.1f}")
-    growth = rows[1]["total"] - rows[0]["total"]
-    print(f"peak RSS of the whole tree grows by {growth:+.1f} MB for "
-          f"{rows[1]['runs'] - rows[0]['runs']} more runs")
+        print(f"{r['runs']:7d} {r['wall_s']:8.1f} {r['runs'] / r['wall_s']:7.1f} "
+              f"{r['main']:8.1f} {r['main_assembly']:9.1f} {r['worker']:10.1f} "
+              f"{r['total']:8.1f} {r['assembly_s']:11.2f}")
+    if len(rows) > 1:
+        growth = rows[-1]["total"] - rows[0]["total"]
+        print(f"peak RSS of the whole tree grows by {growth:+.1f} MB for "
+              f"{rows[-1]['runs'] - rows[0]['runs']} more runs")
 
 
 if __name__ == "__main__":

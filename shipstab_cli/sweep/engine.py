@@ -362,9 +362,11 @@ def _run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
     for text in rejected:
         runner._warn(text)
     if task_keys is not None:
-        keys = list(zip(*(runs[k].tolist() for k in RUN_KEY), strict=True))
-        mask = np.array([(a, b, c, int(d)) in task_keys for a, b, c, d in keys], dtype=bool)
-        runs = sort_unique({k: v[mask] for k, v in runs.items()}) if len(keys) else runs
+        keys = zip(*(runs[k].tolist() for k in RUN_KEY), strict=True)
+        mask = np.fromiter(((a, b, c, int(d)) in task_keys for a, b, c, d in keys), dtype=bool,
+                           count=len(runs["kg_m"]))
+        if not mask.all():  # rows of tasks not in the grid: drop them (no copy otherwise)
+            runs = sort_unique({k: v[mask] for k, v in runs.items()})
     boundary = write_results(out, runs, lambda t: table_metadata(case, settings, t),
                              gm_function(ship))
     out.remove_parts()

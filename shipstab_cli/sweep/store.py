@@ -9,6 +9,9 @@ Layout of ``DIR``::
                         manifests of older versions, with ``Infinity``, are still read
     parts/part-*.parquet  completed batches, written as they finish (temporary file + rename,
                         so a part file is whole or absent); removed once runs.parquet exists
+    parts/rejected/     part files a resume could not use (unreadable, another case's, other
+                        settings'), set aside with a warning and their runs run again; kept
+                        when the part files are removed (``--force`` removes them with parts/)
     runs.parquet        every run, sorted by (kg_m, hs_m, tp_s, realisation)
     cells.parquet       per (kg, hs, tp)
     boundary.parquet    per (hs, tp) and method
@@ -235,14 +238,18 @@ class OutputDir:
         runs them again; ``rerun=False`` (the last read, after the runs) says instead that
         they are missing from the tables until the sweep is resumed.
 
-        Memory: the files are read as Arrow tables; only the key columns become numpy arrays
-        for the sort, and each column is then taken in order and converted on its own (text
-        through a dictionary of its distinct values, no Python string per row), so the rows
-        are held about once in Arrow and once as the returned columns, never more.
+        Memory: the files are read as Arrow tables, compacted 64 files at a time; only the
+        key columns become numpy arrays for the sort, and each column is then taken in order
+        and converted on its own (text through a dictionary of its distinct values, no Python
+        string per row) and its Arrow memory released, so the rows are held about once in
+        Arrow and once as the returned columns, never twice in either. The result is the
+        same as concatenating everything, :func:`table_to_columns` and :func:`sort_unique`
+        (a text column's width is that of the longest value kept).
         """
         runs = self.path / "runs.parquet"
         sources = ([runs] if runs.is_file() else []) + sorted(self.parts.glob("part-*.parquet"))
-        tables = []
+        tables: list[pa.Table] = []  # compacted groups of files
+        group: list[pa.Table] = []
         for src in sources:
             table, why = _read_runs(src, case_sha256, settings_sha256)
             if table is None:
@@ -250,7 +257,11 @@ class OutputDir:
                 if warnings is not None:
                     warnings.append(text)
                 continue
-            tables.append(table)
+            group.append(table)
+            if len(group) == _GROUP_FILES:
+                tables.append(_compact(group))
+        if group:
+            tables.append(_compact(group))
         if not tables:
             return empty_columns(RUN_COLUMNS)
         return _assemble(tables)
@@ -264,7 +275,7 @@ class OutputDir:
             if target.exists():
                 target = target_dir / f"{src.stem}-{uuid.uuid4().hex[:8]}{src.suffix}"
             os.replace(src, target)
-            where = f"moved to {target_dir}/"
+            where = f"moved to {PARTS}/{REJECTED}/"
         except OSError as exc:
             with contextlib.suppress(OSError):
                 src.unlink()
@@ -291,6 +302,12 @@ class OutputDir:
                     entry.unlink()
 
 
+_THREADED_ROWS = 65_536  # read a file with Arrow's threads from this many rows on
+_GROUP_FILES = 64  # part files read before their tables are compacted into one
+_ARROW_TYPES = {"float64": pa.float64(), "int64": pa.int64(), "bool": pa.bool_(),
+                "str": pa.string()}
+
+
 def _one_line(text: str, limit: int = 240) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[:limit - 3] + "..."
@@ -301,26 +318,41 @@ def _read_runs(src: Path, case_sha256: str | None,
     """(the runs of ``src`` without its metadata, "") or (None, why it is not used)."""
     try:
         with pq.ParquetFile(src) as pf:
-            raw = pf.schema_arrow.metadata or {}
-            meta = {k.decode(errors="replace"): v.decode(errors="replace")
-                    for k, v in raw.items()}
-            theirs = meta.get("case_sha256")
+            schema = pf.schema_arrow  # (built anew on every access)
+            raw = schema.metadata or {}
+            theirs = raw.get(b"case_sha256", b"").decode(errors="replace")
             if case_sha256 is not None and theirs != case_sha256:
                 named = f"case SHA-256 {theirs[:12]}" if theirs else "no case SHA-256"
                 return None, (f"holds runs of another case ({named} in its metadata, this "
                               f"sweep's is {case_sha256[:12]})")
-            theirs = meta.get("settings_sha256")
+            theirs = raw.get(b"settings_sha256", b"").decode(errors="replace")
             if settings_sha256 is not None and theirs != settings_sha256:
                 named = f"settings SHA-256 {theirs[:12]}" if theirs else "no settings SHA-256"
                 return None, (f"holds runs of this case with other settings ({named} in its "
                               f"metadata, this sweep's is {settings_sha256[:12]})")
-            missing = [k for k in RUN_COLUMNS if k not in pf.schema_arrow.names]
+            missing = [k for k in RUN_COLUMNS if schema.get_field_index(k) < 0]
             if missing:
                 return None, f"unreadable (no column {', '.join(missing)})"
-            table = pf.read()
+            for name, kind in RUN_COLUMNS.items():
+                found = schema.field(name).type
+                if not (found == _ARROW_TYPES[kind] or pa.types.is_null(found)
+                        or (kind == "str" and pa.types.is_large_string(found))):
+                    return None, (f"unreadable (column {name} is {found}, not "
+                                  f"{_ARROW_TYPES[kind]})")
+            # a part file holds one batch: threads would cost more than they save
+            table = pf.read(use_threads=pf.metadata.num_rows > _THREADED_ROWS)
     except (OSError, pa.ArrowException) as exc:
         return None, f"unreadable ({_one_line(f'{type(exc).__name__}: {exc}')})"
     return table.replace_schema_metadata(None), ""
+
+
+def _compact(group: list[pa.Table]) -> pa.Table:
+    """The tables of ``group`` (emptied) as one, one chunk per column: a part file's table
+    is small, and thousands of them cost several times their data in allocator overhead."""
+    table = pa.concat_tables(group, promote_options="default").combine_chunks()
+    group.clear()
+    pa.default_memory_pool().release_unused()
+    return table
 
 
 def _assemble(tables: list[pa.Table]) -> dict[str, np.ndarray]:
@@ -334,8 +366,10 @@ def _assemble(tables: list[pa.Table]) -> dict[str, np.ndarray]:
     columns = dict(zip(table.column_names, table.columns, strict=True))
     del table  # the columns are now referenced by ``columns`` only: each is freed once taken
     out: dict[str, np.ndarray] = {}
+    pool = pa.default_memory_pool()
     for name in list(columns):
         out[name] = _taken(columns.pop(name), idx)
+        pool.release_unused()  # give the column's Arrow memory back for the numpy arrays
     return out
 
 
