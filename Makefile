@@ -25,6 +25,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_hydrostatics.py
 	$(BIN)/python bench/bench_dynamics.py
 	$(BIN)/python bench/bench_flooding.py
+	$(BIN)/python bench/bench_workloads.py
 	$(BIN)/python bench/bench_sweep_memory.py
 
 demo: $(STAMP)

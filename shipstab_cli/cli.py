@@ -24,18 +24,18 @@ def _fail(lines: list[str]) -> None:
 
 
 def _load(case_path: str):
-    """Load and build a case; on bad input print every problem and exit 2."""
-    from .case import CaseError, load_case
-    from .geometry.ship import build_ship
+    """Load and build a case (through the API, so that the ship is built once); on bad input
+    print every problem and exit 2."""
+    from .api import _ship, case_warnings, load_case
+    from .case import CaseError
 
     try:
         case = load_case(case_path)
-        ship, warnings = build_ship(case)
     except CaseError as exc:
         _fail([str(i) for i in exc.issues])
-    for w in warnings:
+    for w in case_warnings(case):
         click.echo(f"warning: {w}", err=True)
-    return case, ship
+    return case, _ship(case)
 
 
 def _parse_heels(text: str) -> list[float]:
@@ -383,10 +383,11 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
         click.echo(f"  wrote {deck_snapshots}: {n} instants of the shallow-water deck")
 
 
-from .report.commands import plot, report  # noqa: E402
+from .report.commands import compare, plot, report  # noqa: E402
 
 main.add_command(plot)
 main.add_command(report)
+main.add_command(compare)
 
 from .sweep.commands import boundary, export, sweep  # noqa: E402
 

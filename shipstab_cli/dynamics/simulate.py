@@ -69,6 +69,57 @@ class Prepared:
     static_heel_deg: float = 0.0  # a static capsize's heel, degrees (module docstring)
 
 
+def _radiation_cache_path(db, time_step: float | None):
+    """Where the fitted memory model of ``db`` at ``time_step`` is cached: a key of the
+    coefficient arrays themselves (A(ω), B(ω), A∞, ω, about the rotation centre the run uses),
+    the step and the sources of the fit, so a changed database, step or fitting code misses."""
+    import hashlib
+    from pathlib import Path
+
+    from ..hydrodynamics import retardation
+    from ..hydrodynamics.database import default_cache_dir
+
+    h = hashlib.sha256(b"shipstab-radiation-v1;")
+    for arr in (db.omega, db.added_mass, db.damping, db.added_mass_inf):
+        h.update(np.ascontiguousarray(arr, dtype=np.float64).tobytes())
+    h.update(repr(time_step).encode())
+    h.update(f"numpy-{np.__version__};".encode())
+    for src in (Path(retardation.__file__), Path(__file__)):
+        h.update(src.read_bytes())
+    return default_cache_dir() / "radiation" / f"{h.hexdigest()}.npz"
+
+
+def cached_radiation(db, time_step: float | None = DEFAULT_TIME_STEP, use_cache: bool = True
+                     ) -> tuple[Radiation, dict]:
+    """:func:`radiation_from_database`, from a disk cache beside the hydrodynamic databases
+    when it holds this fit (the same arrays, bit for bit: the fit takes about 1 s per start)."""
+    import contextlib
+    import json
+    import os
+    import tempfile
+    from pathlib import Path
+
+    if not use_cache:
+        return radiation_from_database(db, time_step)
+    path = _radiation_cache_path(db, time_step)
+    with contextlib.suppress(OSError, ValueError, KeyError), np.load(path) as data:
+        rad = Radiation(data["added_mass_inf"], data["a"], data["b"], data["c"])
+        return rad, json.loads(str(data["report"]))
+    rad, report = radiation_from_database(db, time_step)
+    with contextlib.suppress(OSError, TypeError, ValueError):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, added_mass_inf=rad.added_mass_inf, a=rad.a, b=rad.b, c=rad.c,
+                         report=np.array(json.dumps(report)))
+            os.replace(tmp, path)
+        finally:
+            with contextlib.suppress(OSError):
+                Path(tmp).unlink(missing_ok=True)
+    return rad, report
+
+
 def radiation_from_database(db, time_step: float | None = DEFAULT_TIME_STEP
                             ) -> tuple[Radiation, dict]:
     """A∞ and the fitted state-space memory of a :class:`HydroDatabase`, in kernel layout.
@@ -185,7 +236,7 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
                         "damping (irregular frequencies?): %s rad/s", int(bad.sum()),
                         ", ".join(f"{w:.3f}" for w in db.omega[bad]))
             db = without_frequencies(db, bad)
-        rad, report = radiation_from_database(db, case.simulation.time_step)
+        rad, report = cached_radiation(db, case.simulation.time_step, use_cache=use_cache)
         report["dropped_omega"] = db.meta.get("dropped_omega", [])
     # Roll stiffness of the starting condition (damaged GM for a damaged start) sets the
     # critical damping; for GM ≤ 0 its magnitude (GM = 0: 1 cm) keeps the damping defined.

@@ -51,7 +51,6 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..hydrostatics.kernel import MX, N_OUT, VOL, clip_integrate, pose_vertices
 from .boxes import divisions
@@ -345,6 +344,8 @@ def parametric_hull_with_info(
             f"{transom_immersion} and transom_breadth {transom_breadth} this hull family spans "
             f"Cb {cb_lo:.3f} to {cb_hi:.3f}"
         )
+    from scipy.optimize import brentq  # here: a cached hull never needs scipy (mesh_cache)
+
     c = brentq(lambda s: cb_of(s) - block_coefficient, lo, hi, xtol=1e-6, rtol=1e-6)
     n_f, n_a = FORE_EXPONENT * c, AFT_EXPONENT * c
     mesh = b.mesh(n_f, n_a)

@@ -131,16 +131,18 @@ def build_hull_mesh(
             return wigley_hull(w.length, w.breadth, w.draft, w.depth, panel_size=ps), {
                 "length": w.length}
         if h.parametric is not None:
+            from .mesh_cache import cached_mesh
             from .parametric import parametric_hull
 
             p = h.parametric
-            mesh = parametric_hull(
+            params = {**p.model_dump(mode="json"), "panel_size": ps}
+            mesh = cached_mesh("parametric", params, lambda: parametric_hull(
                 p.length_bp, p.breadth, p.depth, p.draft, p.block_coefficient,
                 p.midship_coefficient, parallel_midbody=p.parallel_midbody,
                 stem_rake=p.stem_rake, transom_immersion=p.transom_immersion,
                 bilge_radius=p.bilge_radius, panel_size=ps,
                 flare_fullness=p.flare_fullness, flare_height=p.flare_height,
-            )
+            ))
             return mesh, {"length": p.length_bp}
         if h.offsets is not None:
             from .offsets import offsets_hull

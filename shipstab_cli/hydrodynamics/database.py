@@ -33,9 +33,10 @@ complex values separated (``capytaine.io.xarray.separate_complex_values``: a lea
 ``omega = inf`` row gets A∞ estimated from Ogilvie's relation (:mod:`.retardation`).
 
 Cache. :func:`get_database` keeps results under ``platformdirs.user_cache_dir("shipstab")/
-hydrodb/<sha256>.nc``; the key hashes everything that changes the answer (mesh to 1e-9 m,
-frequencies, headings, ρ, g, depth, rotation centre, lid flag, Capytaine version and this
-module's layout version).
+hydrodb/<sha256>.nc`` (``$SHIPSTAB_CACHE_DIR/hydrodb/`` when that environment variable is
+set: :func:`default_cache_dir`); the key hashes everything that changes the answer (mesh to
+1e-9 m, frequencies, headings, ρ, g, depth, rotation centre, lid flag, Capytaine version and
+this module's layout version).
 """
 
 from __future__ import annotations
@@ -384,7 +385,12 @@ def default_frequencies(
 
 # -- cache ---------------------------------------------------------------------------------
 def default_cache_dir() -> Path:
-    """``platformdirs.user_cache_dir("shipstab")/hydrodb``."""
+    """The folder of the database cache: ``$SHIPSTAB_CACHE_DIR/hydrodb`` when the environment
+    variable ``SHIPSTAB_CACHE_DIR`` is set and not empty (a CI job points it at a folder it
+    keeps between jobs), else ``platformdirs.user_cache_dir("shipstab")/hydrodb``."""
+    env = os.environ.get("SHIPSTAB_CACHE_DIR")
+    if env:
+        return Path(env).expanduser() / "hydrodb"
     import platformdirs
 
     return Path(platformdirs.user_cache_dir("shipstab")) / "hydrodb"
@@ -406,12 +412,12 @@ def cache_key(
     Vertex coordinates and the rotation centre are rounded to 1e-9 m (integers of nm), so that
     round-off in placing the mesh does not defeat the cache.
     """
-    import capytaine
+    from importlib.metadata import version  # not `import capytaine`: 0.8 s of imports
 
     from .bem import LID_SCHEME
 
     h = hashlib.sha256()
-    h.update(f"shipstab-hydrodb-v{CACHE_LAYOUT_VERSION};capytaine-{capytaine.__version__};"
+    h.update(f"shipstab-hydrodb-v{CACHE_LAYOUT_VERSION};capytaine-{version('capytaine')};"
              f"lid={LID_SCHEME if lid else False};".encode())
     nm = np.round(np.asarray(vertices, dtype=np.float64) * 1e9).astype(np.int64)
     h.update(np.ascontiguousarray(nm).tobytes())
@@ -422,6 +428,51 @@ def cache_key(
     rc = np.round(np.asarray(rotation_centre, dtype=np.float64) * 1e9).astype(np.int64)
     h.update(rc.tobytes())
     return h.hexdigest()
+
+
+# The netCDF cache file's fast twin: the same arrays, as a netCDF load gives them, in an .npz
+# written at the first load (reading netCDF needs xarray, 0.7 s of imports and decoding at each
+# start; an .npz reads in milliseconds). Used only beside its netCDF file and only while it is
+# not older than it; anything unreadable falls back to the netCDF.
+_NPZ_FIELDS = ("omega", "added_mass", "damping", "added_mass_inf", "headings_deg",
+               "diffraction", "rotation_centre")
+
+
+def _save_npz(db: HydroDatabase, path: Path) -> None:
+    import contextlib
+    import json
+    import tempfile
+
+    arrays = {k: np.asarray(getattr(db, k)) for k in _NPZ_FIELDS}
+    if db.froude_krylov is not None:
+        arrays["froude_krylov"] = np.asarray(db.froude_krylov)
+    arrays["scalars"] = np.array([db.rho, db.g, db.depth], dtype=np.float64)
+    arrays["meta"] = np.array(json.dumps(db.meta, default=str))
+    with contextlib.suppress(OSError):
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **arrays)
+            os.replace(tmp, path)
+        finally:
+            with contextlib.suppress(OSError):
+                Path(tmp).unlink(missing_ok=True)
+
+
+def _load_npz(path: Path, netcdf: Path) -> HydroDatabase | None:
+    import json
+
+    try:
+        if path.stat().st_mtime < netcdf.stat().st_mtime:
+            return None
+        with np.load(path) as data:
+            arrays = {k: data[k] for k in _NPZ_FIELDS}
+            fk = data.get("froude_krylov")
+            rho, g, depth = (float(v) for v in data["scalars"])
+            meta = json.loads(str(data["meta"]))
+    except (OSError, ValueError, KeyError):
+        return None
+    return HydroDatabase(froude_krylov=fk, rho=rho, g=g, depth=depth, meta=meta, **arrays)
 
 
 def _stdout_is_tty() -> bool:
@@ -466,11 +517,17 @@ def get_database(
     path = folder / f"{key}.nc"
     if use_cache and path.is_file():
         t0 = time.perf_counter()
-        try:
-            db = HydroDatabase.load_netcdf(path)
-        except Exception:  # a damaged cache file is recomputed, never trusted
-            path.unlink(missing_ok=True)
-        else:
+        fast = path.with_suffix(".npz")
+        db = _load_npz(fast, path)
+        if db is None:
+            try:
+                db = HydroDatabase.load_netcdf(path)
+            except Exception:  # a damaged cache file is recomputed, never trusted
+                path.unlink(missing_ok=True)
+                fast.unlink(missing_ok=True)
+            else:
+                _save_npz(db, fast)
+        if db is not None:
             db.meta.update(cache="hit", cache_file=str(path),
                            load_seconds=time.perf_counter() - t0)
             return db

@@ -144,7 +144,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import nnls
 
 from shipstab_cli.case.schema import RollDamping
 
@@ -286,6 +285,8 @@ def fit_linear_quadratic(
     scale1 = max(float(np.max(np.abs(b))), 1.0)
     scale2 = max(float(np.max(col2)), 1e-300)
     a = np.column_stack([np.ones_like(phi), col2 / scale2])
+    from scipy.optimize import nnls  # here: most runs never fit (0.5 s of imports)
+
     x, _ = nnls(a, b / scale1)
     return RollDampingModel(b1=float(x[0] * scale1), b2=float(x[1] * scale1 / scale2))
 

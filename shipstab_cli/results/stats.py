@@ -62,6 +62,7 @@ __all__ = [
     "boundary_table",
     "cell_table",
     "limit_variance",
+    "logistic_estimate",
     "logistic_information",
     "logistic_limit",
     "logistic_run_bound",
@@ -178,18 +179,83 @@ def _fit(x: np.ndarray, k: np.ndarray, n: np.ndarray) -> tuple[float, float] | N
     return centre - scale * a / bu, bu / scale
 
 
+def _counts(kg: Sequence[float] | np.ndarray, capsized: Sequence[bool] | np.ndarray,
+            weights: Sequence[float] | np.ndarray | None = None
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Runs → (distinct KG x, capsizes k, runs n per KG, number of runs); ``weights`` count
+    each run that many times (runs of weight 0 are left out)."""
+    xs = np.asarray(kg, dtype=np.float64)
+    ys = np.asarray(capsized, dtype=bool)
+    if weights is not None:
+        w = np.asarray(weights, dtype=np.float64)
+        if w.shape != xs.shape:
+            raise ValueError(f"weights: need one per run ({xs.size}), got {w.size}")
+        keep = w > 0
+        xs, ys, w = xs[keep], ys[keep], w[keep]
+    else:
+        w = np.ones(xs.size)
+    n_all = int(round(float(w.sum()))) if weights is not None else int(xs.size)
+    if xs.size == 0:
+        empty = np.zeros(0)
+        return empty, empty, empty, 0
+    x, inverse = np.unique(xs, return_inverse=True)
+    if weights is None:
+        n = np.bincount(inverse, minlength=x.size).astype(np.float64)
+        k = np.bincount(inverse, weights=ys.astype(np.float64), minlength=x.size)
+    else:
+        n = np.bincount(inverse, weights=w, minlength=x.size)
+        k = np.bincount(inverse, weights=w * ys, minlength=x.size)
+    return x, k, n, n_all
+
+
+def _estimate(x: np.ndarray, k: np.ndarray, n: np.ndarray) -> tuple[float, float, str]:
+    """The point estimate (m, slope, status) of the logistic limit from counts per KG, by the
+    rules of the module docstring (m NaN for all-survive, all-capsize, no-trend, no-runs)."""
+    if x.size == 0:
+        return math.nan, math.nan, "no-runs"
+    survive_x = x[k < n]
+    capsize_x = x[k > 0]
+    if x.size == 1 and capsize_x.size and survive_x.size:
+        return math.nan, math.nan, "no-trend"
+    if capsize_x.size == 0:
+        return math.nan, math.nan, "all-survive"
+    if survive_x.size == 0:
+        return math.nan, math.nan, "all-capsize"
+    if survive_x.max() <= capsize_x.min():
+        return 0.5 * (float(survive_x.max()) + float(capsize_x.min())), math.inf, "separated"
+    fit = _fit(x, k, n)
+    if fit is None or not fit[1] > 0.0:
+        return math.nan, math.nan if fit is None else fit[1], "no-trend"
+    m_hat, slope = fit
+    return m_hat, slope, "ok" if float(x[0]) <= m_hat <= float(x[-1]) else "extrapolated"
+
+
+def logistic_estimate(kg: Sequence[float] | np.ndarray, capsized: Sequence[bool] | np.ndarray,
+                      weights: Sequence[float] | np.ndarray | None = None
+                      ) -> tuple[float, str]:
+    """The point estimate of :func:`logistic_limit` without its profile interval:
+    ``(m, status)``, m the KG (m) at p(capsize) = 0.5 of the maximum-likelihood logistic fit
+    (the middle of the gap for ``separated`` data; NaN for ``all-survive``, ``all-capsize``,
+    ``no-trend`` and ``no-runs``), ``status`` as :func:`logistic_limit` gives it.
+
+    ``weights`` (optional, ≥ 0, one per run) count each run that many times: a bootstrap
+    replicate's multiplicities (:mod:`shipstab_cli.results.compare`) without copying runs.
+    Cheap (no profile likelihood): meant for resampling. Same code path as
+    :func:`logistic_limit`, so ``logistic_estimate(kg, y)[0] == logistic_limit(kg, y).kg``.
+    """
+    x, k, n, _ = _counts(kg, capsized, weights)
+    m_hat, _, status = _estimate(x, k, n)
+    return float(m_hat), status
+
+
 def logistic_limit(kg: Sequence[float] | np.ndarray,
                    capsized: Sequence[bool] | np.ndarray) -> LogisticLimit:
     """KG at p(capsize) = 0.5 from runs (``kg[i]``, ``capsized[i]``), with its 95 % profile
     likelihood interval and a ``status`` (see the module docstring)."""
-    xs = np.asarray(kg, dtype=np.float64)
-    ys = np.asarray(capsized, dtype=bool)
-    n_all = int(xs.size)
-    if n_all == 0:
-        return LogisticLimit(math.nan, math.nan, math.nan, math.nan, "no-runs", 0)
-    x, inverse = np.unique(xs, return_inverse=True)
-    n = np.bincount(inverse, minlength=x.size).astype(np.float64)
-    k = np.bincount(inverse, weights=ys.astype(np.float64), minlength=x.size)
+    x, k, n, n_all = _counts(kg, capsized)
+    m_hat, slope, status = _estimate(x, k, n)
+    if status in ("no-runs", "no-trend"):
+        return LogisticLimit(math.nan, math.nan, math.nan, slope, status, n_all)
     lo_x, hi_x = float(x[0]), float(x[-1])
     spacing = float(np.min(np.diff(x))) if x.size > 1 else 1.0
     width = max(hi_x - lo_x, spacing)
@@ -199,26 +265,13 @@ def logistic_limit(kg: Sequence[float] | np.ndarray,
     def lp(m: float) -> float:
         return _profile(x, k, n, m, b_max)
 
-    survive_x = x[k < n]
-    capsize_x = x[k > 0]
-    slope = math.nan
-    if x.size == 1 and capsize_x.size and survive_x.size:
-        return LogisticLimit(math.nan, math.nan, math.nan, math.nan, "no-trend", n_all)
-    if capsize_x.size == 0:
-        status, m_hat, start = "all-survive", math.nan, dom_hi
-    elif survive_x.size == 0:
-        status, m_hat, start = "all-capsize", math.nan, dom_lo
-    elif survive_x.max() <= capsize_x.min():
-        status = "separated"
-        m_hat = 0.5 * (float(survive_x.max()) + float(capsize_x.min()))
-        start, slope = m_hat, math.inf
+    if status == "all-survive":
+        start = dom_hi
+    elif status == "all-capsize":
+        start = dom_lo
+    elif status == "separated":
+        start = m_hat
     else:
-        fit = _fit(x, k, n)
-        if fit is None or not fit[1] > 0.0:
-            return LogisticLimit(math.nan, math.nan, math.nan,
-                                 math.nan if fit is None else fit[1], "no-trend", n_all)
-        m_hat, slope = fit
-        status = "ok" if lo_x <= m_hat <= hi_x else "extrapolated"
         start = min(max(m_hat, dom_lo), dom_hi)
     level = lp(start) - _CHI2_95_HALF
     low = _crossing(lp, level, start, dom_lo)

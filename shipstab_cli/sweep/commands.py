@@ -100,14 +100,28 @@ def _epilog() -> str:
               help="Runs per batch / part file (default: automatic).")
 @click.option("--quiet", is_flag=True,
               help="No progress output (the summary at the end is still printed).")
+@click.option("--require-kg", type=float, default=None, metavar="KG",
+              help="Gate: after the sweep, exit status 1 unless the limiting KG's lower 95 % "
+                   "bound at --at-hs is >= KG m (--gate-method msc141: the MSC.141 passing "
+                   "KG).")
+@click.option("--require-gm", type=float, default=None, metavar="GM",
+              help="Gate: exit status 1 unless the ship survives with intact GM GM m at "
+                   "--at-hs (the GM at the KG lower bound <= GM).")
+@click.option("--at-hs", type=float, multiple=True, metavar="HS",
+              help="Hs (m) of the --require-kg/--require-gm gates (repeatable; must be in "
+                   "the sweep's Hs grid).")
+@click.option("--gate-method", type=click.Choice(["logistic", "msc141"]), default="logistic",
+              show_default=True, help="Which limit the --require gates read.")
 def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | None,
           backend: str | None, scheduler: str | None, resume: bool, force: bool,
-          adaptive: bool, batch_size: int | None, quiet: bool) -> None:
+          adaptive: bool, batch_size: int | None, quiet: bool, require_kg: float | None,
+          require_gm: float | None, at_hs: tuple[float, ...], gate_method: str) -> None:
     """Run the KG x Hs (x Tp) survival matrix of CASE; write runs, cells and boundary tables.
 
     Every run starts at the damaged equilibrium plus 1 deg of heel toward the damage
     (MSC.141(76)) and lasts simulation.duration; a cell's verdict and a limit's status are
-    explained below.
+    explained below. With --require-kg/--require-gm the sweep is a one-step CI gate: one line
+    per gate, exit status 1 if one fails (shipstab compare gates against a baseline).
     """
     from ..api import sweep as api_sweep
     from ..case import CaseError
@@ -123,7 +137,15 @@ def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | No
     if scheduler is not None and backend == "loky":
         _fail("--scheduler is for --backend dask")
     backend = backend or ("dask" if scheduler is not None else "loky")
+    from ..results.compare import require_gates
+
+    try:
+        gates = require_gates(require_kg, require_gm, at_hs)
+    except ValueError as exc:
+        _fail(str(exc))
     case = _load(case_file)
+    if gates:
+        _check_gate_hs(case, preset, gates)
     n_jobs = jobs or _default_jobs()
     mode = "quiet" if quiet else ("tty" if sys.stderr.isatty() else "plain")
 
@@ -185,6 +207,32 @@ def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | No
     click.echo(f"wrote {res.path}/runs.parquet, cells.parquet, boundary.parquet")
     _print_cells(res.cells)
     _print_boundary(summary.boundary)
+    if gates:
+        from ..results.compare import gate_require
+
+        results = [gate_require(res.boundary, res.cells, quantity=q, value=v, hs=h,
+                                method=gate_method) for q, v, h in gates]
+        for g in results:
+            click.echo(g.line)
+        if not all(g.passed for g in results):
+            sys.exit(EXIT_FAILED)
+
+
+def _check_gate_hs(case: Any, preset: str | None, gates: list[tuple[str, float, float]]) -> None:
+    """Exit 2 before the sweep runs if a gate's Hs is not in the (preset-merged) Hs grid."""
+    from ..results.compare import missing_hs
+    from .presets import PresetError, apply_preset, load_preset
+    from .tasks import series_of
+
+    try:
+        merged = apply_preset(case, load_preset(preset) if preset is not None else None)
+    except PresetError as exc:
+        _fail(exc.lines)
+    if merged.seaway is None:
+        return  # the sweep itself refuses a case without a seaway, in its own words
+    problems = missing_hs(gates, [h for h, _ in series_of(merged)])
+    if problems:
+        _fail(problems)
 
 
 def _print_cells(cells: Any) -> None:

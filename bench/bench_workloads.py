@@ -1,0 +1,105 @@
+"""Benchmark: what users run (issue 17) — real-time factors of the example cases as they are.
+
+One 1800 s realisation each, 120-component JONSWAP (the case's seaway), the case's own models
+(radiation from the Capytaine database, floodwater models, roll damping), the default time
+step, one core, after compilation and with the hydrodynamic databases in the cache (the first
+solve is timed separately by ``bench/bench_res14.py --fresh``):
+
+* intact DTMB 5415 with Capytaine radiation (``cases/dtmb5415.yaml`` without its openings);
+* damaged DTMB 5415 (``cases/dtmb5415.yaml``: two rooms quasi-static);
+* damaged Ro-Ro (``cases/roro_ntua.yaml``: engine rooms quasi-static, vehicle deck shallow
+  water), at KG 6.914 m in Hs 2.5 m — its validation condition, a run that survives;
+
+plus the start-up of ``shipstab simulate`` (command to the first step, cache present): the
+wall time of a 0.1 s run from the shell, less that run's own integration.
+
+Each run is repeated ``--repeat`` times (same realisation) and the best wall time counts; the
+process's CPU time is printed too (what one dedicated core would take on a shared machine).
+``make bench``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from shipstab_cli.api import _ship, load_case  # noqa: E402
+from shipstab_cli.dynamics.simulate import prepare, run_case  # noqa: E402
+
+WORKLOADS = (
+    # name, case file, KG (m), Hs (m), damaged
+    ("intact DTMB 5415, radiation", "cases/dtmb5415.yaml", 7.555, 4.0, False),
+    ("damaged DTMB 5415 (2 rooms)", "cases/dtmb5415.yaml", 7.555, 4.0, True),
+    ("damaged Ro-Ro (3 rooms, SW deck)", "cases/roro_ntua.yaml", 6.914, 2.5, True),
+)
+
+
+def time_run(case_file: str, kg: float, hs: float, damaged: bool, duration: float,
+             repeat: int) -> dict:
+    case = load_case(ROOT / case_file)
+    ship = _ship(case)
+    if not damaged:
+        ship = copy.copy(ship)
+        ship.openings = []
+    tp = case.seaway.tp_values(hs)[0]
+    prep = prepare(case, ship, kg)
+    run_case(case, ship, kg, hs=hs, tp=tp, index=0, prepared=prep, duration=5.0)  # compile
+    walls, cpus = [], []
+    row = {}
+    for _ in range(max(1, repeat)):
+        t0, c0 = time.perf_counter(), time.process_time()
+        _, row = run_case(case, ship, kg, hs=hs, tp=tp, index=0, prepared=prep,
+                          duration=duration)
+        walls.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    return {"row": row, "wall": min(walls), "cpu": min(cpus), "walls": walls,
+            "memory_states": int(prep.radiation.a.shape[0]),
+            "rooms": 0 if prep.flooding is None else len(prep.flooding.names)}
+
+
+def startup(case_file: str, kg: float, repeat: int) -> float:
+    """Wall time (s) of ``shipstab simulate CASE --kg KG --duration 0.1 --json`` less its run."""
+    exe = Path(sys.executable).with_name("shipstab")
+    best = float("inf")
+    for _ in range(max(1, repeat)):
+        t0 = time.perf_counter()
+        out = subprocess.run([str(exe), "simulate", str(ROOT / case_file), "--kg", str(kg),
+                              "--duration", "0.1", "--json"], capture_output=True, text=True,
+                             check=True)
+        wall = time.perf_counter() - t0
+        best = min(best, wall - json.loads(out.stdout)["wall_s"])
+    return best
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=1800.0)
+    ap.add_argument("--repeat", type=int, default=2, help="runs per workload; the best counts")
+    args = ap.parse_args()
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python "
+          f"{platform.python_version()}; one core per run")
+    for name, case_file, kg, hs, damaged in WORKLOADS:
+        r = time_run(case_file, kg, hs, damaged, args.duration, args.repeat)
+        row = r["row"]
+        d = row["duration_s"]
+        print(f"  {name:<34s} {d:.0f} s in {r['wall']:6.2f} s wall -> {d / r['wall']:6.0f}x "
+              f"real time (CPU {d / r['cpu']:6.0f}x); {r['memory_states']} memory states, "
+              f"{r['rooms']} rooms; {row['outcome']}, max roll {row['max_abs_roll_deg']:.1f} "
+              f"deg (best of {len(r['walls'])}: "
+              f"{', '.join(f'{w:.2f}' for w in r['walls'])} s)")
+    s = startup("cases/roro_ntua.yaml", 6.914, 3)
+    print(f"  shipstab simulate start-up (command to first step, cache present): {s:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
