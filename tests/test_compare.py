@@ -580,3 +580,34 @@ def test_example_ci_job_end_to_end(tmp_path):
     text = step.read_text()
     assert text.count("## shipstab compare: ci-barge") == 2
     assert (tmp_path / "cache").is_dir()
+
+
+def test_variants_matched_by_name(base, narrow):
+    """Sweeps with a ``variant`` column (design §7): variants are compared by name, each with
+    its own limits; a variant present in one sweep only is refused unless accepted."""
+    from shipstab_cli.results.compare import IncomparableError, SweepTables
+
+    def two(names: tuple[str, str], dirs: tuple[Path, Path]) -> SweepTables:
+        parts = [read_sweep(d) for d in dirs]
+        tables = {}
+        for key in ("runs", "cells", "boundary"):
+            frames = [getattr(p, key).assign(variant=n) for p, n in zip(parts, names,
+                                                                         strict=True)]
+            tables[key] = pd.concat(frames, ignore_index=True)
+        return SweepTables(tables["runs"], tables["cells"], tables["boundary"],
+                           parts[0].settings, "two")
+
+    old = two(("wide", "slim"), (base, base))
+    new = two(("wide", "slim"), (base, narrow))
+    comp = compare_sweeps(old, new)
+    verdicts = {(r.variant, r.hs_m): r.verdict for r in comp.limits}
+    assert verdicts == {("slim", 1.0): "worse", ("slim", 2.0): "worse",
+                        ("wide", 1.0): "same", ("wide", 2.0): "same"}
+    assert all(c.p_value == 1.0 for c in comp.cells if c.variant == "wide")
+    assert min(c.p_value for c in comp.cells if c.variant == "slim") < 0.01
+    assert len(comp.cells) == 28  # Holm over both variants' cells
+    other = two(("wide", "other"), (base, narrow))
+    with pytest.raises(IncomparableError, match="sweeps differ in variants"):
+        compare_sweeps(old, other)
+    comp = compare_sweeps(old, other, accept=["variants"])
+    assert {r.variant for r in comp.limits} == {"wide"}

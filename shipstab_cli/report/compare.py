@@ -197,6 +197,12 @@ def comparison_markdown(comp: Comparison, gates: Sequence[GateResult] = (),
                      f"{MSC141_MIN_RUNS} runs without a capsize), so the MSC.141 columns have "
                      "no verdict, and the logistic intervals are wide: a small change of the "
                      "limit reads `undecided`, not `same`")
+        notes.append(f"with {few} realisations the bootstrap has only {math.comb(2 * few - 1, few)}"
+                     " distinct resamples: its intervals are rough (too narrow where those few "
+                     "seas agree); and the smallest exact p-value of a cell is "
+                     f"{min(1.0, 2 * 0.5 ** few):.2g} paired, "
+                     f"{2 / math.comb(2 * few, few):.2g} unpaired, so a cell difference can "
+                     "reach 5 % only with more realisations")
     if notes:
         lines += ["**Notes**", ""] + [f"- {_md_escape(n)}" for n in notes] + [""]
     if figure is not None:

@@ -47,7 +47,9 @@ replicates (ranks rounded outward, ⌊0.025 (B−1)⌋ and ⌈0.975 (B−1)⌉),
 interval is open on a side where more than 2.5 % of the replicates put a limit beyond the
 grid. Undefined replicates are dropped when they are at most 5 % of B (their count is
 reported); above that the interval is undefined. Identical data (paired, the same KG, run and
-outcome for every realisation) give Δ = 0 in every replicate.
+outcome for every realisation) give Δ = 0 in every replicate. With few realisations n the
+bootstrap is rough: it has only C(2n − 1, n) distinct resamples (10 for ``--preset quick``'s
+3) and cannot show a variability the n seas did not (too narrow where they agree).
 
 **Verdict** of a limit (``--margin``, default :data:`MARGIN_M` = 0.1 m): ``worse`` if the
 whole Δ interval lies below 0, ``better`` if above 0, ``same`` if it contains 0 and lies
