@@ -293,10 +293,14 @@ def test_full_disk_is_one_line_and_resume_completes(work, case, reference, tiny_
 
 
 WRITE_SITES = ["part", "runs", "cells", "boundary", "manifest"]
+# a full disk at every write site; the other errors (no permission, a read-only or vanished
+# directory) at a part file and at the final manifest (they take the same path)
+FAULTS = ([(site, errno.ENOSPC) for site in WRITE_SITES]
+          + [(site, err) for site in ("part", "manifest")
+             for err in (errno.EACCES, errno.EROFS, errno.ENOENT)])
 
 
-@pytest.mark.parametrize("site", WRITE_SITES)
-@pytest.mark.parametrize("err", [errno.ENOSPC, errno.EACCES, errno.EROFS, errno.ENOENT])
+@pytest.mark.parametrize("site, err", FAULTS)
 def test_injected_write_failure_at_every_site(work, case, reference, monkeypatch, site, err,
                                               tmp_path):
     from shipstab_cli.results import parquet_io
