@@ -14,13 +14,15 @@ that counts the last run (the sweep's stderr is a pipe, so it writes plain progr
 to the modification time of ``boundary.parquet``, the last table written. It covers closing
 the workers, reading runs.parquet and the part files (``OutputDir.finished_rows``) and
 ``write_results`` (cells, boundary, three Parquet files). The main process's peak is given
-for the runs and for the assembly separately.
+for three phases: the runs, the assembly (until ``boundary.parquet`` appears), and the end
+(the command reading the tables back and printing its summary).
 
     .venv/bin/python bench/bench_sweep_memory.py                      # 500 and 5,000 runs
-    .venv/bin/python bench/bench_sweep_memory.py --runs 500 5000 100000   # ~10 min on 2 cores
+    .venv/bin/python bench/bench_sweep_memory.py --runs 500 5000 100000   # 15-20 min, 2 cores
 
-Run counts are multiples of 50. The sweep is the shipstab that ``python -m shipstab_cli``
-imports: set ``PYTHONPATH`` to another checkout to measure that one. Linux only (reads /proc).
+Run counts are multiples of 50. The sweep runs in a temporary directory with the shipstab that
+``python -m shipstab_cli`` imports there: the installed one, or with ``PYTHONPATH=DIR`` the
+checkout in DIR (to measure another version). Linux only (reads /proc).
 """
 
 from __future__ import annotations
@@ -95,8 +97,11 @@ def measure(n_realisations: int, jobs: int, folder: Path) -> dict[str, float]:
     cmd = [sys.executable, "-m", "shipstab_cli.cli", "sweep", str(case), "-o", str(out),
            "-j", str(jobs), "--force"]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    peaks = {"main": 0, "main_assembly": 0, "worker": 0, "total": 0}
+    # cwd: not this checkout, whose directory ``-m`` would put before PYTHONPATH
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            cwd=folder)
+    peaks = {"main": 0, "main_assembly": 0, "main_end": 0, "worker": 0, "total": 0}
+    written = out / "boundary.parquet"  # --force: absent until the assembly writes it
     last_batch: list[float] = []  # time.time() of the progress line counting the last run
     stderr: list[str] = []
     stop = threading.Event()
@@ -112,7 +117,8 @@ def measure(n_realisations: int, jobs: int, folder: Path) -> dict[str, float]:
         while not stop.is_set():
             main = _rss_kb(proc.pid)
             workers = [_rss_kb(c) for c in _children(proc.pid)]
-            key = "main_assembly" if last_batch else "main"
+            key = ("main" if not last_batch else
+                   "main_assembly" if not written.exists() else "main_end")
             peaks[key] = max(peaks[key], main)
             peaks["worker"] = max([peaks["worker"], *workers])
             peaks["total"] = max(peaks["total"], main + sum(workers))
@@ -156,13 +162,13 @@ def main() -> None:
             rows.append(measure(n // 50, args.jobs, Path(tmp)))
             r = rows[-1]
             print(f"  {r['runs']} runs done in {r['wall_s']:.1f} s", file=sys.stderr, flush=True)
-    print(f"{'runs':>7s} {'wall s':>8s} {'runs/s':>7s} {'main MB':>8s} {'assembly':>9s} "
-          f"{'worker MB':>10s} {'tree MB':>8s} {'assembly s':>11s}")
-    print(f"{'':>7s} {'':>8s} {'':>7s} {'(runs)':>8s} {'main MB':>9s}")
+    print(f"{'runs':>7s} {'wall s':>8s} {'runs/s':>7s} {'main MB':>8s} {'main MB':>9s} "
+          f"{'main MB':>8s} {'worker MB':>10s} {'tree MB':>8s} {'assembly s':>11s}")
+    print(f"{'':>7s} {'':>8s} {'':>7s} {'runs':>8s} {'assembly':>9s} {'end':>8s}")
     for r in rows:
         print(f"{r['runs']:7d} {r['wall_s']:8.1f} {r['runs'] / r['wall_s']:7.1f} "
-              f"{r['main']:8.1f} {r['main_assembly']:9.1f} {r['worker']:10.1f} "
-              f"{r['total']:8.1f} {r['assembly_s']:11.2f}")
+              f"{r['main']:8.1f} {r['main_assembly']:9.1f} {r['main_end']:8.1f} "
+              f"{r['worker']:10.1f} {r['total']:8.1f} {r['assembly_s']:11.2f}")
     if len(rows) > 1:
         growth = rows[-1]["total"] - rows[0]["total"]
         print(f"peak RSS of the whole tree grows by {growth:+.1f} MB for "
