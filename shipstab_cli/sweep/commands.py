@@ -198,6 +198,9 @@ def sweep(case_file: str, output: str | None, preset: str | None, jobs: int | No
     finally:
         signal.signal(signal.SIGTERM, previous)
     summary = res.summary
+    if quiet:  # the progress output that shows them was off: the run warnings still matter
+        for w in summary.warnings:
+            click.echo(f"warning: {w}", err=True)
     extra = f", {summary.n_resumed} resumed" if summary.n_resumed else ""
     share = (f" ({100.0 * summary.n_tasks / summary.n_grid:.0f} % of the full grid's "
              f"{summary.n_grid})" if adaptive else "")
