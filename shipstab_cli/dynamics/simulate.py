@@ -95,9 +95,8 @@ def cached_radiation(db, time_step: float | None = DEFAULT_TIME_STEP, use_cache:
     when it holds this fit (the same arrays, bit for bit: the fit takes about 1 s per start)."""
     import contextlib
     import json
-    import os
-    import tempfile
-    from pathlib import Path
+
+    from ..diskcache import save_npz
 
     if not use_cache:
         return radiation_from_database(db, time_step)
@@ -106,17 +105,12 @@ def cached_radiation(db, time_step: float | None = DEFAULT_TIME_STEP, use_cache:
         rad = Radiation(data["added_mass_inf"], data["a"], data["b"], data["c"])
         return rad, json.loads(str(data["report"]))
     rad, report = radiation_from_database(db, time_step)
-    with contextlib.suppress(OSError, TypeError, ValueError):
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, added_mass_inf=rad.added_mass_inf, a=rad.a, b=rad.b, c=rad.c,
-                         report=np.array(json.dumps(report)))
-            os.replace(tmp, path)
-        finally:
-            with contextlib.suppress(OSError):
-                Path(tmp).unlink(missing_ok=True)
+    try:
+        text = json.dumps(report)
+    except (TypeError, ValueError):  # a report that JSON cannot hold: not cached
+        return rad, report
+    save_npz(path, added_mass_inf=rad.added_mass_inf, a=rad.a, b=rad.b, c=rad.c,
+             report=np.array(text))
     return rad, report
 
 

@@ -20,13 +20,13 @@ import contextlib
 import hashlib
 import json
 import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..diskcache import save_npz
 from .mesh import TriMesh
 
 __all__ = ["cache_folder", "cached_mesh"]
@@ -70,14 +70,5 @@ def cached_mesh(kind: str, params: dict[str, Any], build: Callable[[], TriMesh],
     with contextlib.suppress(OSError, ValueError, KeyError), np.load(path) as data:
         return TriMesh(data["vertices"], data["faces"])
     mesh = build()
-    with contextlib.suppress(OSError):
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, vertices=mesh.vertices, faces=mesh.faces)
-            os.replace(tmp, path)
-        finally:
-            with contextlib.suppress(OSError):
-                Path(tmp).unlink(missing_ok=True)
+    save_npz(path, vertices=mesh.vertices, faces=mesh.faces)
     return mesh

@@ -439,24 +439,16 @@ _NPZ_FIELDS = ("omega", "added_mass", "damping", "added_mass_inf", "headings_deg
 
 
 def _save_npz(db: HydroDatabase, path: Path) -> None:
-    import contextlib
     import json
-    import tempfile
+
+    from ..diskcache import save_npz
 
     arrays = {k: np.asarray(getattr(db, k)) for k in _NPZ_FIELDS}
     if db.froude_krylov is not None:
         arrays["froude_krylov"] = np.asarray(db.froude_krylov)
     arrays["scalars"] = np.array([db.rho, db.g, db.depth], dtype=np.float64)
     arrays["meta"] = np.array(json.dumps(db.meta, default=str))
-    with contextlib.suppress(OSError):
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, **arrays)
-            os.replace(tmp, path)
-        finally:
-            with contextlib.suppress(OSError):
-                Path(tmp).unlink(missing_ok=True)
+    save_npz(path, **arrays)
 
 
 def _load_npz(path: Path, netcdf: Path) -> HydroDatabase | None:
