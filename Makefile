@@ -13,15 +13,23 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
-setup: $(STAMP)
+# The package's bytecode, compiled here because environments that set PYTHONDONTWRITEBYTECODE
+# (CI images, containers) would otherwise compile every module of shipstab_cli at every start
+# of a command: a fifth of a second of `shipstab simulate`'s start-up (issue 17).
+PYC    := $(VENV)/.compiled
+$(PYC): $(STAMP) $(shell find shipstab_cli -name '*.py')
+	$(BIN)/python -m compileall -q shipstab_cli
+	touch $(PYC)
 
-test: $(STAMP)
+setup: $(STAMP) $(PYC)
+
+test: $(STAMP) $(PYC)
 	$(BIN)/pytest -q
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
 
-bench: $(STAMP)
+bench: $(STAMP) $(PYC)
 	$(BIN)/python bench/bench_hydrostatics.py
 	$(BIN)/python bench/bench_dynamics.py
 	$(BIN)/python bench/bench_flooding.py
@@ -30,7 +38,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_res14.py --fresh   # ~15 min: the Ro-Ro's Res.14 matrix twice
 	$(BIN)/python bench/bench_sweep_memory.py
 
-demo: $(STAMP)
+demo: $(STAMP) $(PYC)
 	$(BIN)/shipstab validate cases/roro_ntua.yaml
 	$(BIN)/shipstab hydrostatics cases/roro_ntua.yaml --kg 6.914
 	$(BIN)/shipstab hydrostatics cases/roro_ntua.yaml --kg 6.914 --damaged
@@ -55,7 +63,7 @@ clean-cache:
 # (made when missing: `shipstab sweep cases/roro_ntua.yaml --preset res14`, ~12 min on 2 cores).
 SWEEP ?= out/roro-res14
 .PHONY: validate
-validate: $(STAMP)
+validate: $(STAMP) $(PYC)
 	test -f $(SWEEP)/boundary.parquet || \
 		$(BIN)/shipstab sweep cases/roro_ntua.yaml --preset res14 -j 2 -o $(SWEEP) --quiet
 	$(BIN)/python validation/dtmb5415.py

@@ -11,8 +11,10 @@ hydrodynamic databases in the cache (the first solve is timed separately by
 * damaged Ro-Ro (``cases/roro_ntua.yaml``: engine rooms quasi-static, vehicle deck shallow
   water), at KG 6.914 m in Hs 2.5 m — its validation condition, a run that survives;
 
-plus the start-up of ``shipstab simulate`` (command to the first step, cache present): the
-wall time of a 0.1 s run from the shell, less that run's own integration.
+plus the start-up of ``shipstab simulate`` (cache present): the wall time of a 0.1 s run from
+the shell, less that run's own integration — so the command to its first step and its exit —
+in calm water and in the Ro-Ro's Hs 2.5 m sea (the irregular run also sets up the spectrum and
+its components); the best of five, as the VM's speed swings between minutes.
 
 Each run is repeated ``--repeat`` times (same realisation) and the best wall time counts; the
 process's CPU time is printed too (what one dedicated core would take on a shared machine).
@@ -69,15 +71,17 @@ def time_run(case_file: str, kg: float, hs: float, damaged: bool, duration: floa
             "time_step": float(case.simulation.time_step)}
 
 
-def startup(case_file: str, kg: float, repeat: int) -> float:
-    """Wall time (s) of ``shipstab simulate CASE --kg KG --duration 0.1 --json`` less its run."""
+def startup(case_file: str, kg: float, repeat: int, hs: float | None = None) -> float:
+    """Wall time (s) of ``shipstab simulate CASE --kg KG [--hs HS] --duration 0.1 --json`` less
+    its run: the best of ``repeat``."""
     exe = Path(sys.executable).with_name("shipstab")
+    sea = [] if hs is None else ["--hs", str(hs)]
     best = float("inf")
     for _ in range(max(1, repeat)):
         t0 = time.perf_counter()
         out = subprocess.run([str(exe), "simulate", str(ROOT / case_file), "--kg", str(kg),
-                              "--duration", "0.1", "--json"], capture_output=True, text=True,
-                             check=True)
+                              *sea, "--duration", "0.1", "--json"], capture_output=True,
+                             text=True, check=True)
         wall = time.perf_counter() - t0
         best = min(best, wall - json.loads(out.stdout)["wall_s"])
     return best
@@ -99,8 +103,10 @@ def main() -> None:
               f"{r['rooms']} rooms, step {r['time_step']:g} s; {row['outcome']}, max roll "
               f"{row['max_abs_roll_deg']:.1f} deg (best of {len(r['walls'])}: "
               f"{', '.join(f'{w:.2f}' for w in r['walls'])} s)")
-    s = startup("cases/roro_ntua.yaml", 6.914, 3)
-    print(f"  shipstab simulate start-up (command to first step, cache present): {s:.2f} s")
+    calm = startup("cases/roro_ntua.yaml", 6.914, 5)
+    sea = startup("cases/roro_ntua.yaml", 6.914, 5, hs=2.5)
+    print(f"  shipstab simulate start-up and exit (cache present; best of 5): calm water "
+          f"{calm:.2f} s, Hs 2.5 m {sea:.2f} s")
 
 
 if __name__ == "__main__":

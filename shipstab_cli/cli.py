@@ -64,6 +64,29 @@ def main() -> None:
         logging.basicConfig(stream=sys.stderr, level=logging.WARNING,
                             format="%(levelname)s %(name)s: %(message)s")
     logging.getLogger("capytaine").setLevel(logging.ERROR)
+    _freeze_at_exit()
+
+
+_FREEZE_REGISTERED = False
+
+
+def _freeze_at_exit() -> None:
+    """Spare the command's exit the interpreter's last garbage collections.
+
+    A ``shipstab simulate`` ends with ~10⁶ objects alive (numba's type registries, the case
+    schema's validators, scipy), and the collections the interpreter runs while it shuts down
+    traverse them all: 0.3–0.4 s of a 1.5-s command on the 2-core CI machine. Moving them to
+    the permanent generation (``gc.freeze``) in an exit handler skips that; the modules are
+    still torn down and every file is already closed (outputs are written atomically before
+    the command returns), so only the traversal goes. Registered once per process.
+    """
+    global _FREEZE_REGISTERED
+    if not _FREEZE_REGISTERED:
+        import atexit
+        import gc
+
+        atexit.register(gc.freeze)
+        _FREEZE_REGISTERED = True
 
 
 @main.command()
@@ -339,7 +362,6 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
     from .api import json_output, run_one
     from .case import CaseError
     from .hydrostatics.equilibrium import HydrostaticsError
-    from .results.parquet_io import write_table_atomic
 
     if (regular_height is None) != (period is None):
         _fail(["--regular-height and --period go together"])
@@ -371,6 +393,9 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
                        "above the calm-water surface); roll/pitch/yaw_deg; wave_m incident "
                        "wave at G; water_<room>_t floodwater (t), water_<room>_x/y/z_m its "
                        "centroid in body axes (from AP, centreline, baseline)"}
+    if timeseries is not None or deck_snapshots is not None:
+        # pyarrow only when a table is written: its import is a tenth of the start-up
+        from .results.parquet_io import write_table_atomic
     if deck_snapshots is not None and res.deck is not None:
         try:
             Path(deck_snapshots).parent.mkdir(parents=True, exist_ok=True)

@@ -1,8 +1,12 @@
 """The one way shipstab's disk caches write a file: ``.npz`` arrays through a temporary file in
 the same folder and a rename, so a reader never sees half a file; a cache that cannot be
 written is skipped (the caller has its result anyway). Used by the hull-mesh cache, the
-database's .npz twin and the fitted radiation memory; it imports nothing of shipstab, so every
-layer may use it."""
+database's .npz twin, the fitted radiation memory and the merged compartment meshes; it imports
+nothing of shipstab, so every layer may use it.
+
+Where: :func:`cache_root` — ``$SHIPSTAB_CACHE_DIR/<kind>`` when that environment variable is
+set and not empty (a CI job points it at a folder it keeps between jobs), else
+``platformdirs.user_cache_dir("shipstab")/<kind>``."""
 
 from __future__ import annotations
 
@@ -13,7 +17,18 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["save_npz"]
+__all__ = ["cache_root", "save_npz"]
+
+
+def cache_root(kind: str) -> Path:
+    """The folder of one of shipstab's disk caches (``kind``: ``hydrodb``, ``meshes``, ...;
+    module docstring)."""
+    env = os.environ.get("SHIPSTAB_CACHE_DIR")
+    if env:
+        return Path(env).expanduser() / kind
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("shipstab")) / kind
 
 
 def save_npz(path: Path, **arrays: np.ndarray) -> bool:

@@ -6,8 +6,8 @@ was built from changes.
 * the netCDF database's .npz twin (hydrodynamics/database.py): equal to the netCDF load;
 * the fitted radiation memory (dynamics/simulate.cached_radiation): equal to the fit;
 * the per-run set-up kept in memory between the runs of a sweep: the equal-energy bin edges
-  (waves/discretise.py) and the merged compartment meshes (flooding/quasi_static.py) — a run
-  with them kept equals a run that built them, bit for bit.
+  (waves/discretise.py) and the merged compartment meshes (flooding/quasi_static.py, also on
+  disk for the next command) — a run with them kept equals a run that built them, bit for bit.
 """
 
 from __future__ import annotations
@@ -156,7 +156,7 @@ def test_kept_equal_energy_edges_are_the_computed_ones():
                           d._compute_edges(shape, 0.5, 5.0, 40))
 
 
-def test_kept_compartment_meshes_give_the_same_run():
+def test_kept_compartment_meshes_give_the_same_run(cache_dir):
     from shipstab_cli.api import _ship, load_case
     from shipstab_cli.dynamics.simulate import prepare, run_case
     from shipstab_cli.flooding import quasi_static as qs
@@ -175,3 +175,23 @@ def test_kept_compartment_meshes_give_the_same_run():
     assert len(qs._SIMPLIFIED) == 1
     for k, v in built.series.items():
         assert np.array_equal(v, kept.series[k], equal_nan=True), k
+    # the next process: memory empty, the merged meshes from the disk cache, bit for bit
+    stored = list((cache_dir / "merged").glob("*.npz"))
+    assert len(stored) == 1
+    merged = next(iter(qs._SIMPLIFIED.values()))
+    qs._SIMPLIFIED.clear()
+    calls = []
+    real = qs._simplify
+    qs._simplify = lambda *a: calls.append(1) or real(*a)
+    try:
+        again, _ = run_case(case, ship, 6.914, hs=3.0, tp=6.93, index=2, prepared=prep,
+                            duration=60.0)
+    finally:
+        qs._simplify = real
+    assert not calls, "the merged meshes must come from the disk cache"
+    for a, b in zip(merged, next(iter(qs._SIMPLIFIED.values())), strict=True):
+        assert a.dtype == b.dtype and np.array_equal(a, b)
+    for k, v in built.series.items():
+        assert np.array_equal(v, again.series[k], equal_nan=True), k
+    # another merge (this file's bytes, numpy or scipy) is another key
+    assert qs._disk_key(b"x") != qs._disk_key(b"y")

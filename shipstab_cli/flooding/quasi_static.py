@@ -351,13 +351,31 @@ def merge_planar(verts: np.ndarray, faces: np.ndarray, rtol: float = 1e-10):
 
 
 # Every run of a loading condition builds the same floodwater tuple: the merged meshes are
-# kept by the bytes of their input (merge_planar was half of a run's set-up, ~25 ms).
+# kept by the bytes of their input (merge_planar was half of a run's set-up, ~25 ms), in
+# memory for the runs of one process and on disk (``merged`` cache, :func:`_disk_key`) for the
+# next command: with scipy.spatial's import, ~60 ms of a ``shipstab simulate`` start-up.
 _SIMPLIFIED: dict[bytes, tuple] = {}
+_SIMPLIFIED_NAMES = ("verts", "faces", "vstart", "fstart")
+
+
+def _disk_key(key: bytes) -> str:
+    """The disk cache's name for input digest ``key``: with this file's bytes and the numpy
+    and scipy versions (Qhull orders the merged polygons), so a changed merge misses."""
+    import scipy
+
+    h = hashlib.sha256(key)
+    h.update(f"numpy-{np.__version__} scipy-{scipy.__version__}".encode())
+    with open(__file__, "rb") as fh:
+        h.update(fh.read())
+    return h.hexdigest()
 
 
 def _simplify_compartments(verts, faces, vstart, fstart):
     """Each compartment mesh through :func:`merge_planar`; offsets rebuilt. The result's
-    arrays are shared between calls with equal input: read only."""
+    arrays are shared between calls with equal input: read only. A disk-cache hit returns
+    the arrays the merge made, bit for bit."""
+    from ..diskcache import cache_root, save_npz
+
     h = hashlib.sha256()
     for a in (verts, faces, vstart, fstart):
         a = np.ascontiguousarray(a)
@@ -368,7 +386,14 @@ def _simplify_compartments(verts, faces, vstart, fstart):
     if out is None:
         if len(_SIMPLIFIED) >= 64:
             _SIMPLIFIED.clear()
-        out = _SIMPLIFIED[key] = _simplify(verts, faces, vstart, fstart)
+        path = cache_root("merged") / f"{_disk_key(key)}.npz"
+        try:
+            with np.load(path) as data:
+                out = tuple(data[n] for n in _SIMPLIFIED_NAMES)
+        except (OSError, ValueError, KeyError):
+            out = _simplify(verts, faces, vstart, fstart)
+            save_npz(path, **dict(zip(_SIMPLIFIED_NAMES, out, strict=True)))
+        _SIMPLIFIED[key] = out
     return out
 
 

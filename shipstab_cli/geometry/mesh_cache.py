@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ..diskcache import save_npz
+from ..diskcache import cache_root, save_npz
 from .mesh import TriMesh
 
 __all__ = ["cache_folder", "cached_mesh"]
@@ -36,12 +36,7 @@ _SOURCES: str | None = None
 
 def cache_folder() -> Path:
     """Where meshes are cached (see the module docstring)."""
-    base = os.environ.get("SHIPSTAB_CACHE_DIR")
-    if base:
-        return Path(base).expanduser() / "meshes"
-    import platformdirs
-
-    return Path(platformdirs.user_cache_dir("shipstab")) / "meshes"
+    return cache_root("meshes")
 
 
 def _sources_digest() -> str:

@@ -450,12 +450,9 @@ def default_cache_dir() -> Path:
     """The folder of the database cache: ``$SHIPSTAB_CACHE_DIR/hydrodb`` when the environment
     variable ``SHIPSTAB_CACHE_DIR`` is set and not empty (a CI job points it at a folder it
     keeps between jobs), else ``platformdirs.user_cache_dir("shipstab")/hydrodb``."""
-    env = os.environ.get("SHIPSTAB_CACHE_DIR")
-    if env:
-        return Path(env).expanduser() / "hydrodb"
-    import platformdirs
+    from ..diskcache import cache_root
 
-    return Path(platformdirs.user_cache_dir("shipstab")) / "hydrodb"
+    return cache_root("hydrodb")
 
 
 def cache_key(
