@@ -174,3 +174,33 @@ def test_interpolation_is_exact_for_cubics_and_the_key_tells_the_paths_apart():
     keys = {cache_key(*args), cache_key(*args, symmetric=True), cache_key(*args, bem_omegas=bem),
             cache_key(*args, precision="float32")}
     assert len(keys) == 4
+
+
+def test_mirror_test_without_scipy_agrees_with_the_nearest_neighbour_test():
+    """mirror_symmetric's sort-and-pair path (no scipy import at start-up) gives what the
+    nearest-neighbour distance gives: symmetric meshes exactly, within and beyond the
+    tolerance (1e-9 of the size), and a near-tie in the sort the pairing cannot resolve."""
+    from scipy.spatial import cKDTree
+
+    def nearest(v, tol=1e-9):
+        scale = max(1.0, float(np.ptp(v, axis=0).max()))
+        return bool(cKDTree(v).query(v * np.array([1.0, -1.0, 1.0]))[0].max() <= tol * scale)
+
+    def mesh(v):
+        return type("M", (), {"vertices": v})()
+
+    verts, _ = _symmetric_box()
+    rng = np.random.default_rng(7)
+    size = float(np.ptp(verts, axis=0).max())
+    within = verts + rng.uniform(-1, 1, verts.shape) * 0.2e-9 * size
+    beyond = verts.copy()
+    beyond[3, 1] += 1e-6 * size
+    # two vertices whose x differ by far less than the tolerance: their mirror images may sort
+    # in the other order (the pairing fails), but each image still has a vertex that near
+    tie = np.array([[1.0, 2.0, 0.0], [1.0 + 1e-14, -2.0, 0.0], [1.0, -2.0, 0.0],
+                    [1.0 + 1e-14, 2.0, 0.0], [0.0, 0.0, 1.0]])
+    for v, expected in ((verts, True), (within, True), (beyond, False), (tie, True)):
+        assert nearest(v) == expected
+        assert mirror_symmetric(mesh(v)) == expected
+    ship = _ship(load_case(CASE))
+    assert mirror_symmetric(ship.hull) and nearest(ship.hull.vertices)

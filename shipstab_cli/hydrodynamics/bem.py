@@ -843,13 +843,23 @@ def mirror_symmetric(mesh: TriMesh, tol: float = 1e-9) -> bool:
     """True when the vertices of a closed hull mesh (body axes, m) are their own mirror image
     in the plane y = 0, to ``tol`` × the mesh's size: the hull surface is then symmetric (the
     panels need not be: a quadrilateral may be split along either diagonal on the two sides),
-    and an upright pose of it can be solved as a symmetric body (:func:`run_capytaine`)."""
-    from scipy.spatial import cKDTree
+    and an upright pose of it can be solved as a symmetric body (:func:`run_capytaine`).
 
+    First without scipy (its spatial package is a twentieth of a ``shipstab simulate``
+    start-up): the vertices and their mirror images sorted alike pair off within the
+    tolerance — then each image has a vertex that near, and the answer is True. Otherwise (a
+    near-tie in the sort, a hull that is not symmetric) the nearest-neighbour distance of each
+    image decides (``cKDTree``), as it always did."""
     v = np.asarray(mesh.vertices, dtype=np.float64)
     if v.size == 0:
         return False
     scale = max(1.0, float(np.ptp(v, axis=0).max()))
     m = v * np.array([1.0, -1.0, 1.0])
+    a = v[np.lexsort((v[:, 1], v[:, 2], v[:, 0]))]
+    b = m[np.lexsort((m[:, 1], m[:, 2], m[:, 0]))]
+    if float(np.sqrt(((a - b) ** 2).sum(axis=1)).max()) <= tol * scale:
+        return True
+    from scipy.spatial import cKDTree
+
     dist, _ = cKDTree(v).query(m)
     return bool(dist.max() <= tol * scale)
