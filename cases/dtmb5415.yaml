@@ -25,3 +25,7 @@ seaway:
   gamma: 3.3
   hs: [2.0, 3.0, 4.0]
   tp: 4*sqrt(hs)
+simulation:
+  time_step: 0.2              # s (Runge–Kutta–Nyström). Twice the default 0.1 s, verified for this
+                              # ship: tests/test_dtmb5415_time_step.py (against 0.025 s) and its res14
+                              # matrix at 0.1 and 0.2 s (README, "What users run")

@@ -24,10 +24,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
+from time_step_check import errors
 
-from shipstab_cli.api import simulate
 from shipstab_cli.case import load_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,33 +41,8 @@ def roro():
         update={"radiation": "none"})})
 
 
-def _series(case, dt: float, **kw):
-    c = case.model_copy(update={"simulation": case.simulation.model_copy(
-        update={"time_step": dt})})
-    row, s = simulate(c, KG, **kw)
-    assert row["outcome"] == "survive"
-    keep = np.isclose(np.mod(s["t_s"].to_numpy() + 1e-9, 0.2), 0.0, atol=1e-6)
-    return s[keep].reset_index(drop=True)
-
-
-def _errors(case, **kw) -> dict[str, tuple[float, float]]:
-    """{column: (max |case step − 0.025 s|, scale)}: scale the range of a motion, the largest
-    mass of a room's water."""
-    a, ref = _series(case, case.simulation.time_step, **kw), _series(case, 0.025, **kw)
-    assert np.allclose(a["t_s"], ref["t_s"])
-    out = {}
-    for key in ref.columns:
-        if key in ("roll_deg", "z_m", "y_m") or (key.startswith("water_")
-                                                  and key.endswith("_t")):
-            scale = float(np.ptp(ref[key]) if not key.startswith("water_")
-                          else ref[key].abs().max())
-            out[key] = (float(np.max(np.abs(a[key].to_numpy() - ref[key].to_numpy()))), scale)
-            print(f"{key}: {out[key][0] / max(scale, 1e-300):.2e} of {scale:.4g}")
-    return out
-
-
 def test_calm_water_at_the_case_step(roro):
-    e = _errors(roro, duration=200.0)
+    e = errors(roro, KG, duration=200.0)
     err, scale = e["roll_deg"]
     assert scale > 1.0 and err < 1e-4 * scale
     rooms = [k for k in e if k.startswith("water_")]
@@ -79,7 +53,7 @@ def test_calm_water_at_the_case_step(roro):
 
 
 def test_regular_beam_wave_at_the_case_step(roro):
-    e = _errors(roro, regular=(2.5, 7.5), duration=300.0)
+    e = errors(roro, KG, regular=(2.5, 7.5), duration=300.0)
     assert e["roll_deg"][1] > 40.0  # it rolls ±20° and more
     for key in ("roll_deg", "z_m", "y_m"):
         err, scale = e[key]

@@ -43,7 +43,8 @@ vs new per frequency); ``--layouts`` adds the sensitivity of the damaged study t
 compartment geometry (validation/cases/dtmb5415_damaged_*.yaml beside the study's case): the
 damaged heel and the MAE per layout, stated as sensitivity, never as a fit.
 ``--spring-damping Z`` and ``--ikeda-cm C`` re-run the damaged study with the former
-heading-line damping or Ikeda Cm, to attribute a change to one fix (not the result).
+heading-line damping or Ikeda Cm, to attribute a change to one fix (not the result);
+``--time-step DT`` runs both studies at another ship step (a check of the step, not the result).
 
 Writes ``validation/out/dtmb5415.json``, ``validation/out/dtmb5415.md`` and
 ``docs/figures/dtmb5415_damaged_roll.png`` (roll amplitude against ω_m, experiment and computed)
@@ -88,11 +89,19 @@ T_INTACT_REF = 11.5  # s, seed 004 Table 1
 MAE_TARGET = 1.5  # deg
 
 
+_TIME_STEP: float | None = None
+"""``--time-step``: the ship's step (s) of both studies instead of their cases' (a check of the
+step, not the result; None: the cases' own)."""
+
+
 def _load(path: Path):
     from shipstab_cli.case import load_case
     from shipstab_cli.geometry.ship import build_ship
 
     case = load_case(path)
+    if _TIME_STEP is not None:
+        case = case.model_copy(update={"simulation": case.simulation.model_copy(
+            update={"time_step": _TIME_STEP})})
     ship, _ = build_ship(case)
     return case, ship
 
@@ -728,7 +737,12 @@ def main() -> None:
     ap.add_argument("--figures", type=Path, default=ROOT / "docs" / "figures")
     ap.add_argument("--markdown-only", type=Path, default=None, metavar="JSON",
                     help="rewrite dtmb5415.md from this run's JSON (no runs)")
+    ap.add_argument("--time-step", type=float, default=None, metavar="DT",
+                    help="check of the step: both studies at this ship time step, s (with "
+                         "--out and --figures elsewhere; not the result)")
     a = ap.parse_args()
+    global _TIME_STEP
+    _TIME_STEP = a.time_step
     if a.markdown_only is not None:
         d = json.loads(a.markdown_only.read_text())
         base = json.loads(a.baseline.read_text()) if a.baseline is not None else None

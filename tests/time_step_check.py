@@ -1,0 +1,36 @@
+"""A case at its own time step against 0.025 s, from the same start: the helpers of
+tests/test_roro_time_step.py and tests/test_dtmb5415_time_step.py."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shipstab_cli.api import simulate
+
+
+def series(case, kg: float, dt: float, **kw):
+    """The time series of ``simulate(case, kg, **kw)`` at step ``dt`` (s), at its 0.2-s
+    samples; the run must survive."""
+    c = case.model_copy(update={"simulation": case.simulation.model_copy(
+        update={"time_step": dt})})
+    row, s = simulate(c, kg, **kw)
+    assert row["outcome"] == "survive"
+    keep = np.isclose(np.mod(s["t_s"].to_numpy() + 1e-9, 0.2), 0.0, atol=1e-6)
+    return s[keep].reset_index(drop=True)
+
+
+def errors(case, kg: float, **kw) -> dict[str, tuple[float, float]]:
+    """{column: (max |case step − 0.025 s|, scale)} over roll, heave (z_m), sway (y_m) and each
+    room's water: scale the range of a motion, the largest mass of a room's water."""
+    a = series(case, kg, case.simulation.time_step, **kw)
+    ref = series(case, kg, 0.025, **kw)
+    assert np.allclose(a["t_s"], ref["t_s"])
+    out = {}
+    for key in ref.columns:
+        if key in ("roll_deg", "z_m", "y_m") or (key.startswith("water_")
+                                                  and key.endswith("_t")):
+            scale = float(np.ptp(ref[key]) if not key.startswith("water_")
+                          else ref[key].abs().max())
+            out[key] = (float(np.max(np.abs(a[key].to_numpy() - ref[key].to_numpy()))), scale)
+            print(f"{key}: {out[key][0] / max(scale, 1e-300):.2e} of {scale:.4g}")
+    return out
