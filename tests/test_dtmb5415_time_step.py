@@ -24,23 +24,15 @@ with the same seas: README, "What users run".
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
-from time_step_check import errors
+from time_step_check import errors, example_without_radiation
 
-from shipstab_cli.case import load_case
-
-ROOT = Path(__file__).resolve().parents[1]
 KG = 7.555
 
 
 @pytest.fixture(scope="module")
 def dtmb():
-    case = load_case(ROOT / "cases" / "dtmb5415.yaml")
-    assert case.simulation.time_step == 0.2
-    return case.model_copy(update={"hydrodynamics": case.hydrodynamics.model_copy(
-        update={"radiation": "none"})})
+    return example_without_radiation("dtmb5415.yaml", 0.2)
 
 
 def _check(e: dict[str, tuple[float, float]], motions=("roll_deg", "z_m", "y_m")) -> None:

@@ -22,23 +22,15 @@ same seas) gave 279 equal outcomes and no cell whose p(capsize) differs (exact M
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
-from time_step_check import errors
+from time_step_check import errors, example_without_radiation
 
-from shipstab_cli.case import load_case
-
-ROOT = Path(__file__).resolve().parents[1]
 KG = 6.5
 
 
 @pytest.fixture(scope="module")
 def roro():
-    case = load_case(ROOT / "cases" / "roro_ntua.yaml")
-    assert case.simulation.time_step == 0.2
-    return case.model_copy(update={"hydrodynamics": case.hydrodynamics.model_copy(
-        update={"radiation": "none"})})
+    return example_without_radiation("roro_ntua.yaml", 0.2)
 
 
 def test_calm_water_at_the_case_step(roro):

@@ -3,9 +3,23 @@ tests/test_roro_time_step.py and tests/test_dtmb5415_time_step.py."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from shipstab_cli.api import simulate
+from shipstab_cli.case import load_case
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def example_without_radiation(name: str, step: float):
+    """The example case ``cases/<name>``, checked to run at ``step`` (s), with its radiation
+    off (its Capytaine database costs minutes of CPU on an empty cache)."""
+    case = load_case(ROOT / "cases" / name)
+    assert case.simulation.time_step == step
+    return case.model_copy(update={"hydrodynamics": case.hydrodynamics.model_copy(
+        update={"radiation": "none"})})
 
 
 def series(case, kg: float, dt: float, **kw):
