@@ -6,18 +6,20 @@ nothing of shipstab, so every layer may use it.
 
 Where: :func:`cache_root` — ``$SHIPSTAB_CACHE_DIR/<kind>`` when that environment variable is
 set and not empty (a CI job points it at a folder it keeps between jobs), else
-``platformdirs.user_cache_dir("shipstab")/<kind>``."""
+``platformdirs.user_cache_dir("shipstab")/<kind>``. Keys: :func:`code_digest` makes a cache
+miss when the code that fills it (or numpy) changes."""
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cache_root", "save_npz"]
+__all__ = ["cache_root", "code_digest", "save_npz"]
 
 
 def cache_root(kind: str) -> Path:
@@ -29,6 +31,25 @@ def cache_root(kind: str) -> Path:
     import platformdirs
 
     return Path(platformdirs.user_cache_dir("shipstab")) / kind
+
+
+_DIGESTS: dict[tuple[str, ...], str] = {}
+
+
+def code_digest(*sources: str | os.PathLike[str]) -> str:
+    """SHA-256 (hex) of numpy's version and the names and bytes of the ``sources`` files, in
+    the order given: the part of a cache key that makes a changed generator (or numpy) miss
+    instead of returning a stale result. Read once per process for each list of files."""
+    names = tuple(os.fspath(p) for p in sources)
+    out = _DIGESTS.get(names)
+    if out is None:
+        h = hashlib.sha256(f"numpy-{np.__version__}".encode())
+        for name in names:
+            path = Path(name)
+            h.update(path.name.encode())
+            h.update(path.read_bytes())
+        out = _DIGESTS[names] = h.hexdigest()
+    return out
 
 
 def save_npz(path: Path, **arrays: np.ndarray) -> bool:

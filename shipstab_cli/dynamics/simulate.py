@@ -79,8 +79,8 @@ def _radiation_cache_path(db, time_step: float | None):
     coefficient arrays themselves (A(ω), B(ω), A∞, ω, about the rotation centre the run uses),
     the step and the sources of the fit, so a changed database, step or fitting code misses."""
     import hashlib
-    from pathlib import Path
 
+    from ..diskcache import code_digest
     from ..hydrodynamics import retardation
     from ..hydrodynamics.database import default_cache_dir
 
@@ -88,9 +88,7 @@ def _radiation_cache_path(db, time_step: float | None):
     for arr in (db.omega, db.added_mass, db.damping, db.added_mass_inf):
         h.update(np.ascontiguousarray(arr, dtype=np.float64).tobytes())
     h.update(repr(time_step).encode())
-    h.update(f"numpy-{np.__version__};".encode())
-    for src in (Path(retardation.__file__), Path(__file__)):
-        h.update(src.read_bytes())
+    h.update(code_digest(retardation.__file__, __file__).encode())
     return default_cache_dir() / "radiation" / f"{h.hexdigest()}.npz"
 
 

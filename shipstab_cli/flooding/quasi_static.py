@@ -363,10 +363,10 @@ def _disk_key(key: bytes) -> str:
     and scipy versions (Qhull orders the merged polygons), so a changed merge misses."""
     import scipy
 
+    from ..diskcache import code_digest
+
     h = hashlib.sha256(key)
-    h.update(f"numpy-{np.__version__} scipy-{scipy.__version__}".encode())
-    with open(__file__, "rb") as fh:
-        h.update(fh.read())
+    h.update(f"scipy-{scipy.__version__} {code_digest(__file__)}".encode())
     return h.hexdigest()
 
 

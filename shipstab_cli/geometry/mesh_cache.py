@@ -26,13 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from ..diskcache import cache_root, save_npz
+from ..diskcache import cache_root, code_digest, save_npz
 from .mesh import TriMesh
 
 __all__ = ["cache_folder", "cached_mesh"]
-
-_SOURCES: str | None = None
-
 
 def cache_folder() -> Path:
     """Where meshes are cached (see the module docstring)."""
@@ -40,14 +37,7 @@ def cache_folder() -> Path:
 
 
 def _sources_digest() -> str:
-    global _SOURCES
-    if _SOURCES is None:
-        h = hashlib.sha256(f"numpy-{np.__version__}".encode())
-        for src in sorted(Path(__file__).parent.glob("*.py")):
-            h.update(src.name.encode())
-            h.update(src.read_bytes())
-        _SOURCES = h.hexdigest()
-    return _SOURCES
+    return code_digest(*sorted(Path(__file__).parent.glob("*.py")))
 
 
 def _key(kind: str, params: dict[str, Any]) -> str:
