@@ -57,7 +57,7 @@ from .state import P_COSB, P_DS, P_G, P_RAMP, P_RHO, P_SINB, rotation_matrix
 
 # -- hull pressure integration -----------------------------------------------------------------
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def place_vertices(
     verts_b: np.ndarray, pos: np.ndarray, rot: np.ndarray, cos_b: float, sin_b: float,
     work_e: np.ndarray, work_s: np.ndarray,
@@ -83,7 +83,7 @@ def place_vertices(
 
 
 # fastmath lets the min/max reductions vectorise (no inf/nan reaches them)
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, error_model="numpy")
 def _place_zs(
     verts_b: np.ndarray, pos: np.ndarray, rot: np.ndarray, cos_b: float, sin_b: float,
     inv_ds: float, zabs: np.ndarray, xv: np.ndarray,
@@ -115,7 +115,7 @@ _THIRD = 1.0 / 3.0
 _TWELFTH = 1.0 / 12.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _tri6(ax, ay, az, bx, by, bz, cx, cy, cz, pa, pb, pc):
     """−∫ p n dS and −∫ p r × n dS of a flat triangle with linear pressure (r from G).
 
@@ -135,7 +135,7 @@ def _tri6(ax, ay, az, bx, by, bz, cx, cy, cz, pa, pb, pc):
             -(rx * ny - ry * nx))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hull_weights(verts: np.ndarray, faces: np.ndarray, wvt: np.ndarray) -> None:
     """Per-vertex weights W_v of the pressure integral, wvt (6, n_v): for a mesh wetted all
     over, [−∫ p n dS, −∫ p r × n dS] = Σ_v p_v W_v (the sum of :func:`_tri6` over the faces,
@@ -154,7 +154,7 @@ def hull_weights(verts: np.ndarray, faces: np.ndarray, wvt: np.ndarray) -> None:
                 wvt[q, v] += w[q]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def face_weights(verts: np.ndarray, faces: np.ndarray, wf: np.ndarray) -> None:
     """Per-face constants of the cut corrections (:func:`_hull_cut`), wf (n_f, 12): the area
     vector N = ½ (b − a) × (c − a) of face f and v_c × N of each corner c, in the frame of
@@ -184,7 +184,7 @@ def face_weights(verts: np.ndarray, faces: np.ndarray, wf: np.ndarray) -> None:
             wf[f, 5 + 3 * c] = x * ny - y * nx
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def face_span(faces: np.ndarray, span: np.ndarray) -> None:
     """Vertex-index bounds of the faces for the cut scan of :func:`_hull_cut`, span (4, n_f):
     each face's smallest and largest vertex index, the running maximum of the largest over
@@ -206,7 +206,7 @@ def face_span(faces: np.ndarray, span: np.ndarray) -> None:
         span[3, f] = run
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _first_at_least(a: np.ndarray, x: int) -> int:
     """First index i of the non-decreasing ``a`` with a[i] ≥ x (a.shape[0] if none)."""
     lo = 0
@@ -220,7 +220,7 @@ def _first_at_least(a: np.ndarray, x: int) -> int:
     return lo
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _hull_core(
     verts: np.ndarray, faces: np.ndarray, span: np.ndarray, wf: np.ndarray, wvt: np.ndarray,
     zabs: np.ndarray, xv: np.ndarray, j0: float, exact: bool,
@@ -252,7 +252,7 @@ def _hull_core(
               pres, poly, ppoly, out)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _hull_pressure(
     zabs: np.ndarray, xv: np.ndarray, j0: float, exact: bool, tab: np.ndarray, n_rows: int,
     eta_max: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float, aligned: bool,
@@ -280,7 +280,7 @@ def _hull_pressure(
                           False, inv_dz, lab, rg, zeta, pres)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, inv_bin, aligned,
                    inv_dz, lab, rg, zeta, pres):
     """The loop of :func:`_hull_pressure` (``exact``, ``aligned`` constants where it is
@@ -351,7 +351,7 @@ def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, in
 _SUM_BLOCK = 64
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, error_model="numpy")
 def _hull_sum(pres: np.ndarray, wvt: np.ndarray, n_wet: int, out: np.ndarray) -> None:
     """out ← Σ_v p_v W_v (six dot products; vectorised) given p_v = 0 for v ≥ n_wet."""
     a0 = a1 = a2 = a3 = a4 = a5 = 0.0
@@ -373,7 +373,7 @@ def _hull_sum(pres: np.ndarray, wvt: np.ndarray, n_wet: int, out: np.ndarray) ->
     out[5] = a5
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows, zeta,
               pres, poly, ppoly, out):
     """The cut-triangle corrections of :func:`_hull_core`, added to ``out``.
@@ -534,7 +534,7 @@ def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows,
     out[5] = f5
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hull_forces(
     faces: np.ndarray,
     pos: np.ndarray,
@@ -594,7 +594,7 @@ def hull_forces(
                rho * g, work_z, work_p, poly, ppoly, out)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _hydro(t, y, par, verts_b, omega, k, phase, depth_amp_t, z_levels, work) -> tuple:
     """Rotation, wave table and hull pressure forces of one stage.
 

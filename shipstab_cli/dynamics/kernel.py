@@ -140,7 +140,7 @@ def make_sim_work(verts_b: np.ndarray, faces: np.ndarray, n_s: int, k: np.ndarra
     return misc, hw, tw
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _nu_from_qdot(y: np.ndarray, qdot: np.ndarray, rot: np.ndarray) -> None:
     """y[6:12] ← ν = J(q)⁻¹ q̇ for q = y[0:6]: u = Rᵀ ẋ and (p, q, r) = T⁻¹ η̇ with
     T⁻¹ = [[1, 0, −sθ], [0, cφ, sφ cθ], [0, −sφ, cφ cθ]] (z-y-x Euler angles); rot (3, 3)
@@ -156,7 +156,7 @@ def _nu_from_qdot(y: np.ndarray, qdot: np.ndarray, rot: np.ndarray) -> None:
     y[11] = -thd * sf + psid * cf * ct
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _stage_state(y, ytmp, qv, vs, a, kz, c, cq, move, rot) -> None:
     """The state of a Nyström stage into ytmp from the step's start y (module docstring):
     q̇ = qv + c a, z = y[12:] + c kz[12:] and, if ``move``, q = y[0:6] + c qv + cq a (else
@@ -171,7 +171,7 @@ def _stage_state(y, ytmp, qv, vs, a, kz, c, cq, move, rot) -> None:
     _nu_from_qdot(ytmp, vs, rot)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def simulate(
     par, y0, verts_b, faces, m0, inertia, omega, k, phase, depth_amp_t, z_levels,
     diff_re, diff_im, mem, flood, work, k1, k2, k3, k4, ytmp, heel_buf, rec,

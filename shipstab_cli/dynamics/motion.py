@@ -44,7 +44,7 @@ from .state import (
 )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def solve6(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
     """Solve the 6×6 system a x = b by Gaussian elimination with partial pivoting.
 
@@ -73,7 +73,7 @@ def solve6(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
             acc -= a[c, k] * x[k]
         x[c] = acc / a[c, c]
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
             flood, rot, fh, fb, nu_dot, amat, s_g, ramp, has_diff, qdd) -> None:
     """Diffraction, springs, damping, radiation memory, mass matrix (with the floodwater's,
@@ -145,7 +145,7 @@ def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
     _qdd(y, dy, rot, cf, sf, ct, qdd)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _qdd(y, dy, rot, cf, sf, ct, qdd) -> None:
     """qdd (6,) ← q̈ = d/dt (J(q) ν) = J̇ ν + J ν̇, q = (x, y, z, φ, θ, ψ) = y[0:6], ν = y[6:12],
     given q̇ = J ν = dy[0:6] and ν̇ = dy[6:12] (z-y-x Euler angles, the module's convention).
@@ -175,7 +175,7 @@ def _qdd(y, dy, rot, cf, sf, ct, qdd) -> None:
 
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _rhs(
     t, y, dy, par, verts_b, m0, inertia, omega, k, phase, depth_amp_t, z_levels,
     diff_re, diff_im, mem, flood, work, has_diff, qdd, reuse, advance, dprev,

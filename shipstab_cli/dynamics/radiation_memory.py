@@ -53,7 +53,7 @@ def n_memory(mem: tuple) -> int:
     return int(mem[0].shape[0] - 1)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def memory_forces(mem, y, fb) -> None:
     """fb (6,) −= C x_r, x_r = y[12:12 + n_r] (body axes, N and N·m)."""
     c_ptr, c_col, c_val = mem[6], mem[7], mem[8]
@@ -64,7 +64,7 @@ def memory_forces(mem, y, fb) -> None:
         fb[i] -= acc
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def memory_rates(mem, y, dy) -> None:
     """dy[12:12 + n_r] ← ẋ_r = A x_r + B ν (ν = y[6:12])."""
     a_ptr, a_col, a_val, b_ptr, b_col, b_val = mem[0], mem[1], mem[2], mem[3], mem[4], mem[5]

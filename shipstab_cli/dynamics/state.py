@@ -18,7 +18,7 @@ SURVIVE, CAPSIZE_ROLL, CAPSIZE_MEAN_HEEL, DIVERGED, SINK = 0, 1, 2, 3, 4
 N_PAR = 25
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rotation_matrix(phi: float, theta: float, psi: float, out: np.ndarray) -> None:
     """R = R_z(ψ) R_y(θ) R_x(φ), body → earth, into ``out`` (3, 3)."""
     cf, sf = math.cos(phi), math.sin(phi)

@@ -19,7 +19,7 @@ import numba as nb
 from ..waves.table import _EPS_Z, _interp
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def panel_flow(cd: float, area: float, z_p: float, h_out: float, h_in: float, g: float) -> float:
     """Bernoulli flow (m³/s) through one panel, positive from the ``out`` side to ``in``."""
     dh = max(h_out, z_p) - max(h_in, z_p)
@@ -32,7 +32,7 @@ def panel_flow(cd: float, area: float, z_p: float, h_out: float, h_in: float, g:
 
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def openings_flow(y, dy, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max,
                   flood) -> None:
     """Flow through the openings' panels into dy (m³/s into pan_a from pan_b, −1 = the sea):

@@ -28,7 +28,7 @@ import numpy as np
 _THIRD = 1.0 / 3.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _tri_below(ax, ay, az, bx, by, bz, cx, cy, cz):
     """One flat triangle's terms of (V, V x_B, V y_B, V z_B, A_wp, A_wp x_F, A_wp y_F) for the
     plane z = 0 (the three-edge-midpoint rule of the hydrostatics kernel's ``_accumulate``,
@@ -45,14 +45,14 @@ def _tri_below(ax, ay, az, bx, by, bz, cx, cy, cz):
             -w * (x0 + x1 + x2), -w * (y0 + y1 + y2))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _add7(a, g):
     """The 7 integrals ``a`` plus those of one triangle ``g`` (tuples, in registers)."""
     return (a[0] + g[0], a[1] + g[1], a[2] + g[2], a[3] + g[3], a[4] + g[4], a[5] + g[5],
             a[6] + g[6])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def volume_below(verts_e: np.ndarray, faces: np.ndarray, h: float, poly: np.ndarray,
                  acc: np.ndarray) -> None:
     """The integrals of :func:`~shipstab_cli.hydrostatics.kernel.clip_integrate` that the free
@@ -130,7 +130,7 @@ def volume_below(verts_e: np.ndarray, faces: np.ndarray, h: float, poly: np.ndar
         acc[k] = acc7[k]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def free_surface(
     verts_e: np.ndarray,
     faces: np.ndarray,
@@ -213,7 +213,7 @@ def free_surface(
         res[6] = res[2]
 
 
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, error_model="numpy")
 def _place_comp(verts_b: np.ndarray, rot: np.ndarray, zg: float,
                 out: np.ndarray) -> tuple[float, float]:
     """Compartment vertices (body, from G) in earth axes (x, y from G, z absolute) into
@@ -231,7 +231,7 @@ def _place_comp(verts_b: np.ndarray, rot: np.ndarray, zg: float,
     return zmin, zmax
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def room_stage(c, vol_state, zg, rot, rho, g, flood, fh) -> None:
     """Quasi-static room ``c`` of one stage: its free surface, its weight into fh (earth
     axes, about G) and its water centroid (wcen of ``flood``, earth axes from G).

@@ -31,7 +31,7 @@ from .flow import openings_flow
 from .quasi_static import _simplify_compartments, room_stage
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def flood_stage(t, y, dy, base, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max,
                 flood, fh) -> None:
     """Floodwater of one stage: each room's model, its weight into fh (6,) (earth axes,
@@ -55,7 +55,7 @@ def flood_stage(t, y, dy, base, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_us
     openings_flow(y, dy, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max, flood)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def flood_mass(y, base, rho, rot, flood, amat) -> None:
     """Add the floodwater to the mass matrix amat (6, 6) (body axes, about G): each room's
     water a point mass m_c = ρ V_c at its centroid r_c (body axes, from G),
@@ -171,7 +171,7 @@ def no_flood() -> tuple:
                       np.zeros(1, np.int64), z, z, np.zeros((0, 3)), z, z, zi, zi, z)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def flood_start(y, base, rot, rho, g, flood) -> None:
     """Before the time loop: no free-surface warm start from an earlier run, and every
     shallow-water room's initial water at rest under the gravity of the attitude ``rot``."""
@@ -182,7 +182,7 @@ def flood_start(y, base, rot, rho, g, flood) -> None:
     swr.flood_start_layers(y, base, rot, rho, g, flood)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def flood_advance(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used,
                   flood) -> None:
     """At the first stage of a step t → t + dt: the sub-stepped models' advance over the step
@@ -192,7 +192,7 @@ def flood_advance(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, s0, inv
                              n_used, flood)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def flood_record(y, base, rot, flood, row) -> None:
     """One record of the floodwater into row (1 + 4 n_c,): the inflow from the sea (m³), each
     room's water volume V_c (m³, μ applied), then each room's water centroid (x, y, z) in
@@ -209,7 +209,7 @@ def flood_record(y, base, rot, flood, row) -> None:
                 else np.nan
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def flood_snapshot(flood, roll, row) -> None:
     """row (3 + n_cells,) ← [time of the layers (s), the ship's roll (rad), 1, the depth h of
     every shallow-water cell (m, the rooms' padded grids one after the other)]."""

@@ -61,117 +61,131 @@ DEFAULT_MANNING = 0.012
 0.011-0.014 for smooth metal and painted steel)."""
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _hll(hl, ul, vl, hr, ur, vr, g):
     """HLL flux (mass, normal momentum, tangential momentum) across a face, states left and
-    right as (depth, normal velocity, tangential velocity), gravity g (m/s²)."""
-    if hl <= 0.0 and hr <= 0.0:
-        return 0.0, 0.0, 0.0
+    right as (depth, normal velocity, tangential velocity), gravity g (m/s²); zero when both
+    sides are dry.
+
+    Written with selections, no branches, so that the face loop vectorises: every case (dry
+    sides, supercritical flow) is computed and the right one picked, the same values as the
+    cases written out."""
     cl = math.sqrt(g * hl)
     cr = math.sqrt(g * hr)
-    if hl <= 0.0:
-        sl = ur - 2.0 * cr
-        sr = ur + cr
-    elif hr <= 0.0:
-        sl = ul - cl
-        sr = ul + 2.0 * cl
-    else:
-        sl = min(ul - cl, ur - cr)
-        sr = max(ul + cl, ur + cr)
+    sl = min(ul - cl, ur - cr)
+    sr = max(ul + cl, ur + cr)
+    sl = ul - cl if hr <= 0.0 else sl
+    sr = ul + 2.0 * cl if hr <= 0.0 else sr
+    sl = ur - 2.0 * cr if hl <= 0.0 else sl
+    sr = ur + cr if hl <= 0.0 else sr
     fl0 = hl * ul
     fl1 = hl * ul * ul + 0.5 * g * hl * hl
     fl2 = hl * ul * vl
-    if sl >= 0.0:
-        return fl0, fl1, fl2
     fr0 = hr * ur
     fr1 = hr * ur * ur + 0.5 * g * hr * hr
     fr2 = hr * ur * vr
-    if sr <= 0.0:
-        return fr0, fr1, fr2
-    w = 1.0 / (sr - sl)
+    w = 1.0 / (sr - sl)  # inf when both sides are dry: that case is picked away below
     ss = sl * sr
-    return ((sr * fl0 - sl * fr0 + ss * (hr - hl)) * w,
-            (sr * fl1 - sl * fr1 + ss * (hr * ur - hl * ul)) * w,
-            (sr * fl2 - sl * fr2 + ss * (hr * vr - hl * vl)) * w)
+    s0 = (sr * fl0 - sl * fr0 + ss * (hr - hl)) * w
+    s1 = (sr * fl1 - sl * fr1 + ss * (hr * ur - hl * ul)) * w
+    s2 = (sr * fl2 - sl * fr2 + ss * (hr * vr - hl * vl)) * w
+    dry = (hl <= 0.0) & (hr <= 0.0)
+    left = sl >= 0.0
+    right = sr <= 0.0
+    return (0.0 if dry else (fl0 if left else (fr0 if right else s0)),
+            0.0 if dry else (fl1 if left else (fr1 if right else s1)),
+            0.0 if dry else (fl2 if left else (fr2 if right else s2)))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _minmod(a, b):
-    if a * b <= 0.0:
-        return 0.0
-    return a if abs(a) < abs(b) else b
+    m = a if abs(a) < abs(b) else b  # selections, not branches: the signs are unpredictable
+    return m if a * b > 0.0 else 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _slopes(act, step, h, u, v, eta, sh, su, sv, se) -> None:
     """Limited (minmod) slopes of h, u, v and η = h + B along one direction (neighbour offset
     ``step`` in the flat index: 1 for x, nx + 2 for y) into sh, su, sv, se; 0 next to a wall
-    and in dry cells with dry neighbours."""
-    for k in range(act.shape[0]):
-        km, kp = k - step, k + step
-        if act[k] == 0 or act[km] == 0 or act[kp] == 0 or (
-                h[k] <= 0.0 and h[km] <= 0.0 and h[kp] <= 0.0):
-            sh[k] = 0.0
-            su[k] = 0.0
-            sv[k] = 0.0
-            se[k] = 0.0
-            continue
-        sh[k] = _minmod(h[k] - h[km], h[kp] - h[k])
-        su[k] = _minmod(u[k] - u[km], u[kp] - u[k])
-        sv[k] = _minmod(v[k] - v[km], v[kp] - v[k])
-        se[k] = _minmod(eta[k] - eta[km], eta[kp] - eta[k])
+    and in dry cells with dry neighbours. (Selections and unsigned indices: the loop
+    vectorises; the first and last ``step`` cells are padding, their slopes 0.)"""
+    n = act.shape[0]
+    for k in range(min(step, n)):
+        sh[k] = su[k] = sv[k] = se[k] = 0.0
+        sh[n - 1 - k] = su[n - 1 - k] = sv[n - 1 - k] = se[n - 1 - k] = 0.0
+    us = np.uint64(step)
+    for i in range(n - 2 * step):
+        k = np.uint64(step + i)
+        km, kp = k - us, k + us
+        flat = (act[k] == 0) | (act[km] == 0) | (act[kp] == 0) | (
+            (h[k] <= 0.0) & (h[km] <= 0.0) & (h[kp] <= 0.0))
+        sh[k] = 0.0 if flat else _minmod(h[k] - h[km], h[kp] - h[k])
+        su[k] = 0.0 if flat else _minmod(u[k] - u[km], u[kp] - u[k])
+        sv[k] = 0.0 if flat else _minmod(v[k] - v[km], v[kp] - v[k])
+        se[k] = 0.0 if flat else _minmod(eta[k] - eta[km], eta[kp] - eta[k])
 
 
-@nb.njit(cache=True)
-def _faces(nx, ny, direction, act, h, un, ut, eta, gn, sh, sn, st, se, dn, dmn, dmt, inv_d):
+@nb.njit(cache=True, error_model="numpy")
+def _faces(nx, ny, direction, act, h, un, ut, eta, gn, sh, sn, st, se, dn, dmn, dmt, inv_d,
+           flux):
     """All faces of one direction (0: x, 1: y) of the reconstructed state: hydrostatic
-    reconstruction, HLL, the Audusse pressure corrections, and walls. un, ut : velocity
-    normal and tangential to the faces; eta = h + B; sh, sn, st, se : their limited slopes
-    along the direction."""
+    reconstruction, HLL, the Audusse pressure corrections, and walls; their rates added to
+    dn, dmn, dmt. un, ut : velocity normal and tangential to the faces; eta = h + B; sh, sn,
+    st, se : their limited slopes along the direction; flux (4, N) scratch.
+
+    Face (k, k + step) is stored at k: first every face as if between two water cells (a
+    loop without branches, which vectorises; faces touching a wall cell or between two dry
+    cells give 0), then the wall faces (few: a scalar loop), then each cell takes the rates
+    of its two faces, the lower one's first (the order of the face-by-face sums)."""
     stride = nx + 2
     step = 1 if direction == 0 else stride
-    ni = nx + 1 if direction == 0 else nx
-    nj = ny if direction == 0 else ny + 1
-    for j in range(nj):
-        for i in range(ni):
-            kl = (j + 1) * stride + i if direction == 0 else j * stride + i + 1
-            kr = kl + step
-            al = act[kl] != 0
-            ar = act[kr] != 0
-            if al and ar:
-                if h[kl] <= 0.0 and h[kr] <= 0.0:
-                    continue
-                g = 0.5 * (gn[kl] + gn[kr])
-                hl = max(h[kl] + 0.5 * sh[kl], 0.0)
-                hr = max(h[kr] - 0.5 * sh[kr], 0.0)
-                bl = eta[kl] + 0.5 * se[kl] - (h[kl] + 0.5 * sh[kl])
-                br = eta[kr] - 0.5 * se[kr] - (h[kr] - 0.5 * sh[kr])
-                bs = max(bl, br)
-                hls = max(0.0, hl + bl - bs)
-                hrs = max(0.0, hr + br - bs)
-                f0, f1, f2 = _hll(hls, un[kl] + 0.5 * sn[kl], ut[kl] + 0.5 * st[kl],
-                                  hrs, un[kr] - 0.5 * sn[kr], ut[kr] - 0.5 * st[kr], g)
-                dn[kl] -= f0 * inv_d
-                dn[kr] += f0 * inv_d
-                dmn[kl] -= (f1 + 0.5 * g * (hl * hl - hls * hls)) * inv_d
-                dmn[kr] += (f1 + 0.5 * g * (hr * hr - hrs * hrs)) * inv_d
-                dmt[kl] -= f2 * inv_d
-                dmt[kr] += f2 * inv_d
-            elif al:
-                hk = h[kl]
-                if hk > 0.0:
-                    u = un[kl]
-                    _, f1, _ = _hll(hk, u, ut[kl], hk, -u, ut[kl], gn[kl])
-                    dmn[kl] -= f1 * inv_d
-            elif ar:
-                hk = h[kr]
-                if hk > 0.0:
-                    u = un[kr]
-                    _, f1, _ = _hll(hk, -u, ut[kr], hk, u, ut[kr], gn[kr])
-                    dmn[kr] += f1 * inv_d
+    us = np.uint64(step)
+    # the faces: x, of the rows 1..ny (the padding columns included); y, rows 0..ny
+    k_lo = stride if direction == 0 else 1
+    k_hi = (ny + 1) * stride - 1 if direction == 0 else ny * stride + nx + 1
+    f_m, f_l, f_r, f_t = flux[0], flux[1], flux[2], flux[3]
+    for i in range(k_hi - k_lo):
+        kl = np.uint64(k_lo + i)
+        kr = kl + us
+        g = 0.5 * (gn[kl] + gn[kr])
+        hl = max(h[kl] + 0.5 * sh[kl], 0.0)
+        hr = max(h[kr] - 0.5 * sh[kr], 0.0)
+        bl = eta[kl] + 0.5 * se[kl] - (h[kl] + 0.5 * sh[kl])
+        br = eta[kr] - 0.5 * se[kr] - (h[kr] - 0.5 * sh[kr])
+        bs = max(bl, br)
+        hls = max(0.0, hl + bl - bs)
+        hrs = max(0.0, hr + br - bs)
+        f0, f1, f2 = _hll(hls, un[kl] + 0.5 * sn[kl], ut[kl] + 0.5 * st[kl],
+                          hrs, un[kr] - 0.5 * sn[kr], ut[kr] - 0.5 * st[kr], g)
+        on = (act[kl] != 0) & (act[kr] != 0) & ~((h[kl] <= 0.0) & (h[kr] <= 0.0))
+        f_m[kl] = f0 * inv_d if on else 0.0
+        f_l[kl] = (f1 + 0.5 * g * (hl * hl - hls * hls)) * inv_d if on else 0.0
+        f_r[kl] = (f1 + 0.5 * g * (hr * hr - hrs * hrs)) * inv_d if on else 0.0
+        f_t[kl] = f2 * inv_d if on else 0.0
+    for kl in range(k_lo, k_hi):  # walls: the HLL flux against the mirrored state
+        kr = kl + step
+        al = act[kl] != 0
+        if al == (act[kr] != 0):
+            continue
+        k = kl if al else kr
+        hk = h[k]
+        if hk > 0.0:
+            u = un[k] if al else -un[k]
+            _, f1, _ = _hll(hk, u, ut[k], hk, -u, ut[k], gn[k])
+            if al:
+                f_l[kl] = f1 * inv_d
+            else:
+                f_r[kl] = f1 * inv_d
+    for i in range(ny * stride):
+        k = np.uint64(stride + i)
+        km = k - us
+        wet = act[k] != 0
+        dn[k] = (dn[k] + f_m[km]) - f_m[k] if wet else dn[k]
+        dmn[k] = (dmn[k] + f_r[km]) - f_l[k] if wet else dmn[k]
+        dmt[k] = (dmt[k] + f_t[km]) - f_t[k] if wet else dmt[k]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot) -> None:
     """Effective gravity of every water cell (module docstring) at its floor point r = (x, y,
     b) (body axes, from G), for g_e(r) = g0 − A r with g0 = Rᵀ(0, 0, −g) − a_G and A = [α]× +
@@ -185,6 +199,12 @@ def head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot) -> None:
     """
     g_ref = max(-g0[2], 1e-3 * math.sqrt(g0[0] * g0[0] + g0[1] * g0[1] + g0[2] * g0[2]))
     inv_g = 1.0 / g_ref
+    g_low = 1e-3 * g_ref
+    # the field's coefficients as scalars (loads from g0 and amat inside the loop would have
+    # to be repeated: the compiler cannot tell them apart from the outputs)
+    g0x, g0y, g0z = g0[0], g0[1], g0[2]
+    a00, a11, a22 = amat[0, 0], amat[1, 1], amat[2, 2]
+    a20, a21 = amat[2, 0], amat[2, 1]
     s01 = 0.5 * (amat[0, 1] + amat[1, 0])
     s02 = 0.5 * (amat[0, 2] + amat[2, 0])
     s12 = 0.5 * (amat[1, 2] + amat[2, 1])
@@ -195,43 +215,50 @@ def head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot) -> None:
         if act[k] == 0:
             continue
         x, y, z = cx[k], cy[k], bed[k]
-        gn[k] = max(-(g0[2] - (amat[2, 0] * x + amat[2, 1] * y + amat[2, 2] * z)),
-                    1e-3 * g_ref)
-        phi = -(g0[0] * x + g0[1] * y + g0[2] * z) + 0.5 * (
-            amat[0, 0] * x * x + amat[1, 1] * y * y + amat[2, 2] * z * z
+        gn[k] = max(-(g0z - (a20 * x + a21 * y + a22 * z)), g_low)
+        phi = -(g0x * x + g0y * y + g0z * z) + 0.5 * (
+            a00 * x * x + a11 * y * y + a22 * z * z
             + 2.0 * (s01 * x * y + s02 * x * z + s12 * y * z))
         bpot[k] = phi * inv_g
         gx[k] = -(w01 * y + w02 * z)
         gy[k] = -(-w01 * x + w12 * z)
 
 
-@nb.njit(cache=True)
-def max_rate(nx, ny, dx, dy, act, h, hu, hv, gn) -> float:
+@nb.njit(cache=True, error_model="numpy")
+def max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, rates) -> float:
     """max over water cells of Σ_dir (|u| + c)/Δ (1/s), with 2c for a cell next to a dry one
     (the speed of a front running onto a dry floor): the CFL rate of a sub-step (a direction
-    with one cell counts nothing)."""
+    with one cell counts nothing). rates (N,) scratch: each cell's rate."""
     fx = 1.0 / dx if nx > 1 else 0.0
     fy = 1.0 / dy if ny > 1 else 0.0
     stride = nx + 2
+    us = np.uint64(stride)
+    one = np.uint64(1)
     rate = 0.0
-    for k in range(act.shape[0]):
+    # the water cells lie in rows 1..ny (the rest is padding); selections and unsigned
+    # indices, so the loop vectorises
+    for i in range(ny * stride):
+        k = np.uint64(stride + i)
         hk = h[k]
-        if act[k] == 0 or hk <= 0.0:
-            continue
         c = math.sqrt(gn[k] * hk)
-        if (act[k - 1] != 0 and h[k - 1] <= 0.0) or (act[k + 1] != 0 and h[k + 1] <= 0.0) or (
-                act[k - stride] != 0 and h[k - stride] <= 0.0) or (
-                act[k + stride] != 0 and h[k + stride] <= 0.0):
-            c *= 2.0
-        u = abs(hu[k]) / hk if hk > H_DRY else 0.0
-        v = abs(hv[k]) / hk if hk > H_DRY else 0.0
+        front = ((act[k - one] != 0) & (h[k - one] <= 0.0)) | (
+            (act[k + one] != 0) & (h[k + one] <= 0.0)) | (
+            (act[k - us] != 0) & (h[k - us] <= 0.0)) | (
+            (act[k + us] != 0) & (h[k + us] <= 0.0))
+        c = 2.0 * c if front else c
+        moving = hk > H_DRY
+        u = abs(hu[k]) / hk if moving else 0.0
+        v = abs(hv[k]) / hk if moving else 0.0
         r = (u + c) * fx + (v + c) * fy
+        rates[k] = r if (act[k] != 0) & (hk > 0.0) else 0.0
+    for i in range(ny * stride):  # (numba's max-reductions do not vectorise)
+        r = rates[stride + i]
         if r > rate:
             rate = r
     return rate
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _primitives(act, h, hu, hv, bpot, work) -> None:
     """Work rows 0, 1, 8 ← u, v (0 in a cell thinner than H_DRY) and η = h + B; rows 2-4
     (the rates) ← 0."""
@@ -250,7 +277,7 @@ def _primitives(act, h, hu, hv, bpot, work) -> None:
         eta[k] = hk + bpot[k]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def sub_step_length(rate, t, duration) -> float:
     """The next sub-step (s) from t toward ``duration`` at the CFL rate (1/s, :func:`max_rate`):
     CFL / rate, or what is left when that is less (a remainder below 1e-9 of the duration is
@@ -263,7 +290,7 @@ def sub_step_length(rate, t, duration) -> float:
     return dt
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _hancock_rates(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, omega_z, dt,
                    work) -> None:
     """Rates d(h, hu, hv)/dt of the MUSCL–Hancock scheme into work rows 2-4: limited slopes
@@ -284,40 +311,37 @@ def _hancock_rates(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, omega_z, dt
     idx, idy = 1.0 / dx, 1.0 / dy
     half = 0.5 * dt
     two_r = 2.0 * omega_z
-    for k in range(n):
-        if act[k] == 0:
-            hp[k] = 0.0
-            up[k] = 0.0
-            vp[k] = 0.0
-            ep[k] = bpot[k]
-            continue
+    for k in range(n):  # the predictor (selections: the loop vectorises)
+        wet = act[k] != 0
         hk, uk, vk = h[k], u[k], v[k]
         ht = -(uk * shx[k] + hk * sux[k]) * idx - (vk * shy[k] + hk * svy[k]) * idy
-        if hk > H_DRY:
-            ut = -uk * sux[k] * idx - vk * suy[k] * idy - gn[k] * (sex[k] * idx) + gx[k] \
-                + two_r * vk
-            vt = -uk * svx[k] * idx - vk * svy[k] * idy - gn[k] * (sey[k] * idy) + gy[k] \
-                - two_r * uk
-        else:
-            ut = 0.0
-            vt = 0.0
-        hp[k] = max(hk + half * ht, 0.0)
-        up[k] = uk + half * ut
-        vp[k] = vk + half * vt
-        ep[k] = eta[k] + (hp[k] - hk)
+        moving = hk > H_DRY
+        ut = -uk * sux[k] * idx - vk * suy[k] * idy - gn[k] * (sex[k] * idx) + gx[k] \
+            + two_r * vk if moving else 0.0
+        vt = -uk * svx[k] * idx - vk * svy[k] * idy - gn[k] * (sey[k] * idy) + gy[k] \
+            - two_r * uk if moving else 0.0
+        hpk = max(hk + half * ht, 0.0)
+        hp[k] = hpk if wet else 0.0
+        up[k] = uk + half * ut if wet else 0.0
+        vp[k] = vk + half * vt if wet else 0.0
+        ep[k] = eta[k] + (hpk - hk) if wet else bpot[k]
     if nx >= 1:
-        _faces(nx, ny, 0, act, hp, up, vp, ep, gn, shx, sux, svx, sex, dn, dmx, dmy, idx)
+        _faces(nx, ny, 0, act, hp, up, vp, ep, gn, shx, sux, svx, sex, dn, dmx, dmy, idx,
+               work[23:27])
     if ny >= 1:
-        _faces(nx, ny, 1, act, hp, vp, up, ep, gn, shy, svy, suy, sey, dn, dmy, dmx, idy)
+        _faces(nx, ny, 1, act, hp, vp, up, ep, gn, shy, svy, suy, sey, dn, dmy, dmx, idy,
+               work[23:27])
     for k in range(n):
-        if act[k] != 0:
-            hk = hp[k]
-            # centred bed terms of the reconstruction (Audusse et al. 2004), then sources
-            dmx[k] += -gn[k] * hk * (sex[k] - shx[k]) * idx + hk * gx[k] + two_r * hk * vp[k]
-            dmy[k] += -gn[k] * hk * (sey[k] - shy[k]) * idy + hk * gy[k] - two_r * hk * up[k]
+        wet = act[k] != 0
+        hk = hp[k]
+        # centred bed terms of the reconstruction (Audusse et al. 2004), then sources
+        mx = dmx[k] + (-gn[k] * hk * (sex[k] - shx[k]) * idx + hk * gx[k] + two_r * hk * vp[k])
+        my = dmy[k] + (-gn[k] * hk * (sey[k] - shy[k]) * idy + hk * gy[k] - two_r * hk * up[k])
+        dmx[k] = mx if wet else dmx[k]
+        dmy[k] = my if wet else dmy[k]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _euler(act, h, hu, hv, dt, work) -> None:
     """(h, hu, hv) += dt · rates (work rows 2-4); a cell thinner than H_DRY stops."""
     dn, dmx, dmy = work[2], work[3], work[4]
@@ -335,7 +359,7 @@ def _euler(act, h, hu, hv, dt, work) -> None:
         hv[k] += dt * dmy[k]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _friction(act, h, hu, hv, gn, manning, dt, cbrt_h) -> None:
     """Manning's friction over dt, implicitly: q ← q / (1 + dt g_n n² |q| / (h² h^{1/3})),
     with h^{1/3} from ``cbrt_h`` (:func:`cube_roots`, refreshed once per ship step: the
@@ -356,14 +380,14 @@ def _friction(act, h, hu, hv, gn, manning, dt, cbrt_h) -> None:
         hv[k] = qy * f
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def cube_roots(act, h, out) -> None:
     """out ← h^{1/3} of every water cell (for :func:`_friction`)."""
     for k in range(act.shape[0]):
         out[k] = np.cbrt(h[k]) if act[k] != 0 and h[k] > 0.0 else 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, omega_z, manning, dt,
             work) -> None:
     """Advance (h, hu, hv) of one room by one sub-step dt (s) of MUSCL–Hancock
@@ -376,7 +400,7 @@ def substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, omega_z, manning, 
     _friction(act, h, hu, hv, gn, manning, dt, work[17])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def advance(nx, ny, dx, dy, act, bed, cx, cy, h, hu, hv, g0, amat, omega_z, manning,
             duration, work) -> int:
     """Advance one room over ``duration`` (s) under a fixed effective-gravity field (g0, amat
@@ -387,7 +411,8 @@ def advance(nx, ny, dx, dy, act, bed, cx, cy, h, hu, hv, g0, amat, omega_z, mann
     t = 0.0
     n_sub = 0
     while t < duration:
-        dt = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn), t, duration)
+        dt = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, work[27]), t,
+                             duration)
         substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, omega_z, manning, dt, work)
         t += dt
         n_sub += 1
@@ -395,7 +420,8 @@ def advance(nx, ny, dx, dy, act, bed, cx, cy, h, hu, hv, g0, amat, omega_z, mann
 
 
 def make_work(n: int) -> np.ndarray:
-    """Scratch of :func:`advance` for a room of n padded cells, (23, n): rows 0-1 u, v, 2-4
+    """Scratch of :func:`advance` for a room of n padded cells, (28, n): rows 0-1 u, v, 2-4
     the rates, 5-7 the fields g_n, g_x, g_y, 8 η, 9-12 and 13-15, 18 the x and y slopes, 16 B,
-    17 h^{1/3} (:func:`cube_roots`), 19-22 the predicted state."""
-    return np.zeros((23, n))
+    17 h^{1/3} (:func:`cube_roots`), 19-22 the predicted state, 23-26 the face rates
+    (:func:`_faces`), 27 the cells' CFL rates (:func:`max_rate`)."""
+    return np.zeros((28, n))

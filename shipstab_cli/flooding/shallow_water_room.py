@@ -55,7 +55,7 @@ zz, xy, xz, yz); [10:13] P; [13:16] H; [16] Σ r·p; [17:23] Q = Σ p rᵀ, rows
 volume (m³, μ applied). Body axes from G, SI."""
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def layer_sums(k0, n, act, geo, u, rho, mu_a, out) -> None:
     """The sums of :data:`N_SUM` of one room's layer (cells k0 … k0 + n − 1; geo (3, N) the
     cells' x, y, floor z from G; u (3, N) h, hu, hv; ρ kg/m³; mu_a = μ A m²) into out."""
@@ -94,7 +94,7 @@ def layer_sums(k0, n, act, geo, u, rho, mu_a, out) -> None:
         out[23] += mu_a * h
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def lake_at_rest(k0, n, act, geo, u, g0, volume, area_mu, amat, work) -> None:
     """Fill one room's layer with ``volume`` (m³, μ applied) at rest under the uniform
     gravity g0 (body axes, m/s²): h = max(0, η − B) with B of :func:`head_field` and η by
@@ -142,7 +142,7 @@ def lake_at_rest(k0, n, act, geo, u, g0, volume, area_mu, amat, work) -> None:
             u[0, k0 + i] = (eta - bpot[i]) * scale
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def add_offset_mass(amat, m, sx, sy, sz) -> None:
     """amat (6, 6) += the translational block of a mass m (kg) whose first moment about G is
     (sx, sy, sz) = m r (body axes, kg m): m I and the couplings −[m r]× (upper right),
@@ -163,18 +163,18 @@ def add_offset_mass(amat, m, sx, sy, sz) -> None:
     amat[4, 2] -= sx
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _mu_a(sw_flt, r):
     """μ A of room r's cells (m²)."""
     return sw_flt[r, 3] * sw_flt[r, 0] * sw_flt[r, 1]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _lerp(s0, s1, i, th):
     return s0[i] + th * (s1[i] - s0[i])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def room_stage(r, c, t, rot, nu, g, sw, wcen, fh) -> None:
     """Shallow-water room r (compartment c) at a stage at time t: the water's weight and
     relative-flow force and moment into fh (6,) (earth axes, about G; N, N·m), its centroid
@@ -243,7 +243,7 @@ def room_stage(r, c, t, rot, nu, g, sw, wcen, fh) -> None:
         fh[3 + a] += rot[a, 0] * m0 + rot[a, 1] * m1 + rot[a, 2] * m2
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def room_mass(r, sw, amat) -> None:
     """Add room r's water, moving with the ship, to the mass matrix amat (6, 6) (body axes,
     about G): m [[I, −[r_c]×], [[r_c]×, ·]] and the columns' inertia tr(S₂) I − S₂ with S₂ =
@@ -272,14 +272,14 @@ def room_mass(r, sw, amat) -> None:
     amat[5, 4] -= yz
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _cell_level(k, zg, rot, sw_geo, sw_u) -> float:
     """Earth z (m) of cell k's water surface (its floor if dry) at the cell's centre."""
     zb = sw_geo[2, k] + sw_u[0, k]
     return rot[2, 0] * sw_geo[0, k] + rot[2, 1] * sw_geo[1, k] + rot[2, 2] * zb + zg
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _cell_add(k, dv, vjet, nx_, ny_, mu_a, sw_geo, sw_u, dmom) -> None:
     """Volume dv (m³, μ applied; < 0: out) into cell k; water coming in carries the jet's
     momentum (speed vjet along (nx_, ny_), body axes), water going out its own. dmom (8,)
@@ -310,7 +310,7 @@ def _cell_add(k, dv, vjet, nx_, ny_, mu_a, sw_geo, sw_u, dmom) -> None:
     dmom[7] += mu_a * (h1 * z1 - h0 * z0)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, flood, sw,
               dmom) -> None:
     """The opening panels of shallow-water room r, over one of its sub-steps dts (s): each
@@ -399,7 +399,7 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, fl
             y[base + n_c] += dv
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _gravity_minus(g, phi, theta, ax, ay, az, g0) -> None:
     """g0 (3,) ← Rᵀ(0, 0, −g) − a_G: gravity in body axes at roll φ, pitch θ (rad), less the
     acceleration (ax, ay, az) of G (body axes, m/s²)."""
@@ -409,7 +409,7 @@ def _gravity_minus(g, phi, theta, ax, ay, az, g0) -> None:
     g0[2] = -g * ct * math.cos(phi) - az
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds,
                          n_used, flood) -> None:
     """Advance every shallow-water room over the ship's step t → t + dt (module docstring):
@@ -463,7 +463,8 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
         act = sw_act[k0:k0 + n]
         cx, cy, bed = sw_geo[0, k0:k0 + n], sw_geo[1, k0:k0 + n], sw_geo[2, k0:k0 + n]
         h, hu, hv = sw_u[0, k0:k0 + n], sw_u[1, k0:k0 + n], sw_u[2, k0:k0 + n]
-        wk = work[:, :n]
+        wk = work  # whole rows (n_max ≥ n cells): a column slice would not be contiguous, and
+        # the solver's loops vectorise only over contiguous rows
         gn, gx, gy, bpot = wk[5], wk[6], wk[7], wk[16]
         tau = 0.0
         # the sub-step's CFL rate from the normal gravity of the step's start (it changes by
@@ -472,7 +473,8 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
         head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
         cube_roots(act, h, wk[17])
         while tau < dt:
-            dts = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn), tau, dt)
+            dts = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, wk[27]), tau,
+                                  dt)
             ph, tt = phi + phid * (tau + 0.5 * dts), theta + thd * (tau + 0.5 * dts)
             _gravity_minus(g, ph, tt, ax, ay, az, g0)
             head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
@@ -500,7 +502,7 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
             sw_rel[r, 3 + d] = (s_b[13 + d] - s_a[13 + d] - rho * dmom[r, 2 + d]) / dt
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def flood_start_layers(y, base, rot, rho, g, flood) -> None:
     """Fill every shallow-water room with its initial volume y[base + c] at rest under the
     gravity of the attitude ``rot`` (body → earth), and set both ends of its step sums to it

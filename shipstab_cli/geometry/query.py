@@ -20,7 +20,7 @@ _NUDGE_X = 1.0e-7 * math.sqrt(2.0)
 _NUDGE_Z = 1.0e-7 * math.sqrt(3.0)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _ray_hits(tri: np.ndarray, x: float, z: float, ys: np.ndarray) -> int:
     """y of each crossing of the line (x, ·, z) with the triangles ``tri`` (n, 3, 3)."""
     n = 0
@@ -45,7 +45,7 @@ def _ray_hits(tri: np.ndarray, x: float, z: float, ys: np.ndarray) -> int:
     return n
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _y_extent(tri: np.ndarray, xz: np.ndarray, out: np.ndarray) -> None:
     ys = np.empty(tri.shape[0])
     for k in range(xz.shape[0]):
@@ -58,7 +58,7 @@ def _y_extent(tri: np.ndarray, xz: np.ndarray, out: np.ndarray) -> None:
             out[k, 1] = ys[:n].max()
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _inside(tri: np.ndarray, pts: np.ndarray, out: np.ndarray) -> None:
     ys = np.empty(tri.shape[0])
     for k in range(pts.shape[0]):

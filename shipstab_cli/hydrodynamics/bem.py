@@ -116,7 +116,7 @@ class WettedMesh:
         return float(-self.vertices[:, 2].min()) if self.vertices.size else 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _clip_all(verts: np.ndarray, faces: np.ndarray, out: np.ndarray) -> int:
     """Clip every triangle of a posed mesh to z ≤ 0; fan the 3- or 4-gons into triangles.
 

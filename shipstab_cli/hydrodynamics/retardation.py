@@ -605,7 +605,7 @@ def build_radiation_model(
     )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def radiation_states_rhs(
     z: np.ndarray,
     xdot: np.ndarray,

@@ -37,7 +37,7 @@ VOL, MX, MY, MZ, AWP, SX, SY, IXX, IYY, IXY, AREA = range(11)
 N_OUT = 11
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def clip_triangle(p: np.ndarray, zeta: np.ndarray, out: np.ndarray) -> int:
     """Clip one triangle to its part with ζ ≤ 0.
 
@@ -69,7 +69,7 @@ def clip_triangle(p: np.ndarray, zeta: np.ndarray, out: np.ndarray) -> int:
     return n
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _accumulate(ax, ay, az, bx, by, bz, cx, cy, cz, acc: np.ndarray) -> None:
     """Add one flat triangle's contribution to the hydrostatic integrals (earth axes, plane z=0).
 
@@ -99,7 +99,7 @@ def _accumulate(ax, ay, az, bx, by, bz, cx, cy, cz, acc: np.ndarray) -> None:
     acc[AREA] += area
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def clip_integrate(verts: np.ndarray, faces: np.ndarray, out: np.ndarray) -> None:
     """Hydrostatic integrals of the part of a closed mesh below the earth plane z = 0.
 
@@ -135,7 +135,7 @@ def clip_integrate(verts: np.ndarray, faces: np.ndarray, out: np.ndarray) -> Non
                         poly[t + 1, 0], poly[t + 1, 1], poly[t + 1, 2], out)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def pose_vertices(
     verts_body: np.ndarray,
     origin_body: np.ndarray,

@@ -55,7 +55,7 @@ _ANCHOR = 256  # points between exact cos/sin evaluations in the rotation recurr
 _UNIFORM_RTOL = 1e-12
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elevation(
     t: float,
     x: float,
@@ -78,7 +78,7 @@ def elevation(
     return eta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _add_harmonic(a: float, th0: float, dth: float, out: np.ndarray) -> None:
     """out[j] += a cos(th0 + j dth), j = 0 … len(out)−1, by re-anchored rotation."""
     n = out.shape[0]
@@ -96,7 +96,7 @@ def _add_harmonic(a: float, th0: float, dth: float, out: np.ndarray) -> None:
             j += 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _add_harmonics4(
     a0: float, a1: float, a2: float, a3: float,
     t0: float, t1: float, t2: float, t3: float,
@@ -129,7 +129,7 @@ def _add_harmonics4(
             j += 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _sum_uniform(
     q0: float,
     dq: float,
@@ -162,7 +162,7 @@ def _sum_uniform(
         i += 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _is_uniform(s: np.ndarray) -> bool:
     n = s.shape[0]
     if n < 3:
@@ -175,7 +175,7 @@ def _is_uniform(s: np.ndarray) -> bool:
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elevation_line(
     t: float,
     s: np.ndarray,
@@ -207,7 +207,7 @@ def elevation_line(
                 out[j] += amp[i] * math.cos(k[i] * s[j] + c)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elevation_series(
     times: np.ndarray,
     x: float,
@@ -237,7 +237,7 @@ def elevation_series(
                 out[j] += amp[i] * math.cos(c - omega[i] * times[j])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def interp_line(s0: float, ds: float, eta_line: np.ndarray, s: float) -> float:
     """Linear interpolation of ``eta_line`` (grid s_j = s0 + j ds, m; ds > 0) at s (m).
 
@@ -257,7 +257,7 @@ def interp_line(s0: float, ds: float, eta_line: np.ndarray, s: float) -> float:
     return eta_line[j] + f * (eta_line[j + 1] - eta_line[j])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _stretched(z: float, eta: float, depth: float) -> float:
     """Wheeler's z' (eq. 4), clipped at the sea bed z' ≥ −h."""
     if math.isinf(depth):
@@ -266,7 +266,7 @@ def _stretched(z: float, eta: float, depth: float) -> float:
     return max(zp, -depth)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pressure(
     t: float,
     x: float,
@@ -307,7 +307,7 @@ def pressure(
     return rho * g * (acc - z)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def velocity(
     t: float,
     x: float,

@@ -46,7 +46,7 @@ _EPS_Z = 1e-9
 
 # -- wave table ---------------------------------------------------------------------------------
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _exact_phasor(t: float, s_start: float, omega: np.ndarray, k: np.ndarray,
                   phase: np.ndarray, cvec: np.ndarray, svec: np.ndarray) -> None:
     """(cvec, svec)_i ← (cos, sin)(k_i s_start − ω_i t + φ_i)."""
@@ -56,7 +56,7 @@ def _exact_phasor(t: float, s_start: float, omega: np.ndarray, k: np.ndarray,
         svec[i] = math.sin(th)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _recur(n_rows: int, dc: np.ndarray, dsn: np.ndarray, cvec: np.ndarray, svec: np.ndarray,
            cos_work: np.ndarray) -> None:
     """cos_work[r, i] ← Re of (cvec + i svec)_i (dc + i dsn)_i^r, r < n_rows, by the
@@ -73,7 +73,7 @@ def _recur(n_rows: int, dc: np.ndarray, dsn: np.ndarray, cvec: np.ndarray, svec:
             svec[i] = s * dc[i] + c * dsn[i]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _cos_rows(
     t: float, s_start: float, n_rows: int, omega: np.ndarray, k: np.ndarray, phase: np.ndarray,
     dc: np.ndarray, dsn: np.ndarray, cvec: np.ndarray, svec: np.ndarray, cos_work: np.ndarray,
@@ -85,7 +85,7 @@ def _cos_rows(
     _recur(n_rows, dc, dsn, cvec, svec, cos_work)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _rotate(cvec: np.ndarray, svec: np.ndarray, mc: np.ndarray, ms: np.ndarray,
             times: int, conj: bool) -> None:
     """(cvec + i svec) ← (cvec + i svec)·(mc ± i ms)^times, component-wise (− if conj)."""
@@ -100,7 +100,7 @@ def _rotate(cvec: np.ndarray, svec: np.ndarray, mc: np.ndarray, ms: np.ndarray,
 
 # fastmath (reassociation) lets LLVM vectorise the component sums; results stay deterministic
 # for a given machine and build, which is what reproducibility needs here.
-@nb.njit(cache=True, fastmath=True)
+@nb.njit(cache=True, fastmath=True, error_model="numpy")
 def _gemm(cos_work: np.ndarray, n_rows: int, amp: np.ndarray, tab: np.ndarray, dst0: int,
           c0: int, c1: int, ramp: float) -> None:
     """tab[dst0 + r, l] = ramp Σ_i cos_work[r, i] amp[l, i] for r < n_rows, c0 ≤ l < c1.
@@ -184,7 +184,7 @@ def _gemm(cos_work: np.ndarray, n_rows: int, amp: np.ndarray, tab: np.ndarray, d
                 tab[dst0 + j3, lb] = ramp * s30
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def wave_table(
     t: float,
     s0: float,
@@ -217,14 +217,14 @@ def wave_table(
     _gemm(cos_work, n_used, depth_amp_t, table, 0, 0, table.shape[1], ramp)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _phasor_steps(k: np.ndarray, ds: float, dc: np.ndarray, dsn: np.ndarray) -> None:
     for i in range(k.shape[0]):
         dc[i] = math.cos(k[i] * ds)
         dsn[i] = math.sin(k[i] * ds)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def level_bins(z_levels: np.ndarray, lbin: np.ndarray, inv_dz: np.ndarray) -> float:
     """Index of the z′ levels for a bracket search in O(1); returns 1/bin width.
 
@@ -251,7 +251,7 @@ def level_bins(z_levels: np.ndarray, lbin: np.ndarray, inv_dz: np.ndarray) -> fl
     return 1.0 / h
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def level_affine(z_levels: np.ndarray, lbin: np.ndarray, inv_dz: np.ndarray) -> np.ndarray:
     """Per bin of :func:`level_bins`, (a, b) with the bracket's level fraction
     f = (z_l − ζ)/(z_l − z_l+1) = a − b ζ, l = lbin[bin]: array (n_bins, 2)."""
@@ -263,7 +263,7 @@ def level_affine(z_levels: np.ndarray, lbin: np.ndarray, inv_dz: np.ndarray) -> 
     return lab
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _aligned(z_levels: np.ndarray, inv_bin: float) -> bool:
     """All levels on the bins of :func:`level_bins` (then each bin lies in one bracket)."""
     for l in range(z_levels.shape[0]):
@@ -273,7 +273,7 @@ def _aligned(z_levels: np.ndarray, inv_bin: float) -> bool:
     return True
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _bracket(zeta: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float) -> int:
     """l with z_levels[l + 1] ≤ ζ < z_levels[l] for z_levels[-1] < ζ < z_levels[0] (the
     linear search's answer: the walks fix a bin index that rounding put one bin off); 0 at
@@ -289,7 +289,7 @@ def _bracket(zeta: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float
     return l
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _cols_needed(zeta_lo: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float,
                  n_lc: int) -> int:
     """Table columns the pressure look-up reads for any ζ ≥ ``zeta_lo``."""
@@ -301,7 +301,7 @@ def _cols_needed(zeta_lo: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin
     return min(3 + _bracket(zeta_lo, z_levels, lbin, inv_bin), n_lc)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _eta_range(tab: np.ndarray, n_rows: int, tmeta: np.ndarray, slot: int) -> None:
     emax = -np.inf
     emin = np.inf
@@ -321,7 +321,7 @@ _CHAIN = 256
 _MAX_SHIFT = 8
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _update_table(
     t: float, ramp: float, xmin: float, xmax: float, zmin: float, ds: float,
     omega: np.ndarray, k: np.ndarray, phase: np.ndarray, depth_amp_t: np.ndarray,
@@ -434,7 +434,7 @@ def _update_table(
     return slot
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def time_phasor(omega: np.ndarray, half_dt: float, tw: tuple) -> None:
     """Set the half-step phasors e^{−iω dt/2} of the table cache ``tw`` and forget its
     tables (called by :func:`simulate` before the time loop)."""
@@ -447,13 +447,13 @@ def time_phasor(omega: np.ndarray, half_dt: float, tw: tuple) -> None:
         tmeta[q, 0] = np.nan
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _interp(tab: np.ndarray, s0: float, inv_ds: float, n: int, s: float, col: int) -> float:
     """Linear interpolation of column ``col`` of the first ``n`` rows (row j at s0 + j ds)."""
     return _interp_rows(tab, n, (s - s0) * inv_ds, col)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _interp_rows(tab: np.ndarray, n: int, x: float, col: int) -> float:
     """Linear interpolation of column ``col`` of the first ``n`` rows at x rows from row 0,
     clamped to the end rows."""
@@ -466,7 +466,7 @@ def _interp_rows(tab: np.ndarray, n: int, x: float, col: int) -> float:
     return tab[j, col] * (1.0 - f) + tab[j + 1, col] * f
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _n_bins(z_levels: np.ndarray) -> int:
     n_l = z_levels.shape[0]
     if n_l < 2:
