@@ -82,33 +82,61 @@ def place_vertices(
     return smin, smax
 
 
-# fastmath lets the min/max reductions vectorise (no inf/nan reaches them)
+# fastmath: the products contract to fused multiply-adds (the results were verified with it)
 @nb.njit(cache=True, fastmath=True, error_model="numpy")
 def _place_zs(
-    verts_b: np.ndarray, pos: np.ndarray, rot: np.ndarray, cos_b: float, sin_b: float,
+    verts_t: np.ndarray, pos: np.ndarray, rot: np.ndarray, cos_b: float, sin_b: float,
     inv_ds: float, zabs: np.ndarray, xv: np.ndarray,
 ) -> tuple[float, float, float]:
-    """Earth z of every body vertex (relative to G) and its position along the wave direction
-    in rows of the earth-fixed table grid, x = s/ds (s = x cos β + y sin β, ds = 1/inv_ds);
-    returns (min x, max x, min z), G's included."""
+    """Earth z of every body vertex (relative to G; verts_t (3, n_v): the coordinates as
+    rows, so that the loop reads them contiguously and vectorises) and its position along
+    the wave direction in rows of the earth-fixed table grid, x = s/ds (s = x cos β + y sin β,
+    ds = 1/inv_ds); returns (min x, max x, min z), G's included (:func:`_extremes`)."""
     r0, r1, r2 = rot[2, 0], rot[2, 1], rot[2, 2]
     q0 = (cos_b * rot[0, 0] + sin_b * rot[1, 0]) * inv_ds
     q1 = (cos_b * rot[0, 1] + sin_b * rot[1, 1]) * inv_ds
     q2 = (cos_b * rot[0, 2] + sin_b * rot[1, 2]) * inv_ds
     xg = (pos[0] * cos_b + pos[1] * sin_b) * inv_ds
     zg = pos[2]
-    xmin = xmax = xg
-    zmin = zg
-    for v in range(verts_b.shape[0]):
-        bx, by, bz = verts_b[v, 0], verts_b[v, 1], verts_b[v, 2]
-        z = r0 * bx + r1 * by + r2 * bz + zg
-        x = q0 * bx + q1 * by + q2 * bz + xg
-        zabs[v] = z
-        xv[v] = x
-        xmin = x if x < xmin else xmin
-        xmax = x if x > xmax else xmax
-        zmin = z if z < zmin else zmin
-    return xmin, xmax, zmin
+    vx, vy, vz = verts_t[0], verts_t[1], verts_t[2]
+    for v in range(vx.shape[0]):
+        bx, by, bz = vx[v], vy[v], vz[v]
+        zabs[v] = r0 * bx + r1 * by + r2 * bz + zg
+        xv[v] = q0 * bx + q1 * by + q2 * bz + xg
+    return _extremes(xv, zabs, xg, zg)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _extremes(xv: np.ndarray, zabs: np.ndarray, xg: float, zg: float) -> tuple:
+    """(min(xg, min xv), max(xg, max xv), min(zg, min zabs)) in four interleaved running
+    extremes each (numba's min/max reductions do not vectorise; four chains of compare and
+    select run in parallel instead of one). The values are exact, in any order."""
+    a0 = a1 = a2 = a3 = b0 = b1 = b2 = b3 = xg
+    c0 = c1 = c2 = c3 = zg
+    n = xv.shape[0]
+    m = n - n % 4
+    for v in range(0, m, 4):
+        x0, x1, x2, x3 = xv[v], xv[v + 1], xv[v + 2], xv[v + 3]
+        z0, z1, z2, z3 = zabs[v], zabs[v + 1], zabs[v + 2], zabs[v + 3]
+        a0 = x0 if x0 < a0 else a0
+        a1 = x1 if x1 < a1 else a1
+        a2 = x2 if x2 < a2 else a2
+        a3 = x3 if x3 < a3 else a3
+        b0 = x0 if x0 > b0 else b0
+        b1 = x1 if x1 > b1 else b1
+        b2 = x2 if x2 > b2 else b2
+        b3 = x3 if x3 > b3 else b3
+        c0 = z0 if z0 < c0 else c0
+        c1 = z1 if z1 < c1 else c1
+        c2 = z2 if z2 < c2 else c2
+        c3 = z3 if z3 < c3 else c3
+    for v in range(m, n):
+        x, z = xv[v], zabs[v]
+        a0 = x if x < a0 else a0
+        b0 = x if x > b0 else b0
+        c0 = z if z < c0 else c0
+    return (min(min(a0, a1), min(a2, a3)), max(max(b0, b1), max(b2, b3)),
+            min(min(c0, c1), min(c2, c3)))
 
 
 _THIRD = 1.0 / 3.0
@@ -602,14 +630,14 @@ def _hydro(t, y, par, verts_b, omega, k, phase, depth_amp_t, z_levels, work) -> 
     """
     misc, hw, tw = work
     rot, fh, fb, nu_dot, amat, f6, _ = misc
-    faces, wv, zabs, xv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf, lab = hw
+    faces, wv, zabs, xv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf, lab, verts_t = hw
     rho, g = par[P_RHO], par[P_G]
     cos_b, sin_b, ds = par[P_COSB], par[P_SINB], par[P_DS]
     rotation_matrix(y[3], y[4], y[5], rot)
     ramp_t = par[P_RAMP]
     ramp = 1.0 if t >= ramp_t or ramp_t <= 0.0 else 0.5 * (1.0 - math.cos(math.pi * t / ramp_t))
     s_g = y[0] * cos_b + y[1] * sin_b
-    xmin, xmax, zlow = _place_zs(verts_b, y[0:3], rot, cos_b, sin_b, 1.0 / ds, zabs, xv)
+    xmin, xmax, zlow = _place_zs(verts_t, y[0:3], rot, cos_b, sin_b, 1.0 / ds, zabs, xv)
     # the cached wave table at t spanning the hull's current extent along s
     inv_bin = wpar[0]
     slot = _update_table(t, ramp, xmin, xmax, zlow, ds, omega, k, phase, depth_amp_t,
