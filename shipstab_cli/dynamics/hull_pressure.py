@@ -629,7 +629,7 @@ def _hydro(t, y, par, verts_b, omega, k, phase, depth_amp_t, z_levels, work) -> 
     Fills rot and fh (earth axes, about G) of ``work``; returns (table slot, s_G, ramp).
     """
     misc, hw, tw = work
-    rot, fh, fb, nu_dot, amat, f6, _ = misc
+    rot, fh, fb, nu_dot, amat, f6, _, _ = misc
     faces, wv, zabs, xv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf, lab, verts_t = hw
     rho, g = par[P_RHO], par[P_G]
     cos_b, sin_b, ds = par[P_COSB], par[P_SINB], par[P_DS]

@@ -122,7 +122,7 @@ def make_sim_work(verts_b: np.ndarray, faces: np.ndarray, n_s: int, k: np.ndarra
     inv_bin = level_bins(z_levels, lbin, inv_dz)
     wpar = np.array([inv_bin, 1.0 if _aligned(z_levels, inv_bin) else 0.0])
     misc = (np.empty((3, 3)), np.empty(6), np.empty(6), np.empty(6), np.empty((6, 6)),
-            np.empty(6), np.zeros(9))
+            np.empty(6), np.zeros(9), np.zeros((2, max(n_c, 1))))
     span = np.empty((4, faces.shape[0]), dtype=np.int64)
     face_span(faces, span)
     wf = np.empty((faces.shape[0], 12))

@@ -75,7 +75,7 @@ def solve6(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
-            flood, rot, fh, fb, nu_dot, amat, s_g, ramp, has_diff, qdd) -> None:
+            flood, rot, fh, fb, nu_dot, amat, s_g, ramp, has_diff, qdd, reuse, phs) -> None:
     """Diffraction, springs, damping, radiation memory, mass matrix (with the floodwater's,
     :func:`~shipstab_cli.flooding.seam.flood_mass`) and the kinematics: the rest of dy/dt,
     given fh (earth axes).
@@ -85,10 +85,16 @@ def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
     rho, mass = par[P_RHO], par[P_MASS]
     phi, theta, psi = y[3], y[4], y[5]
     base = 12 + mem[0].shape[0] - 1
-    # diffraction: F = ramp Σ Re(X_c e^{iθ_c}), θ_c = k_c s_G − ω_c t + φ_c (a_c folded in X)
+    # diffraction: F = ramp Σ Re(X_c e^{iθ_c}), θ_c = k_c s_G − ω_c t + φ_c (a_c folded in X);
+    # ``reuse`` (t and s_G those of the last call): its cos and sin, kept in phs (2, n_c)
     for c in range(omega.shape[0] if has_diff else 0):
-        th = k[c] * s_g - omega[c] * t + phase[c]
-        cc, sc = math.cos(th), math.sin(th)
+        if reuse:
+            cc, sc = phs[0, c], phs[1, c]
+        else:
+            th = k[c] * s_g - omega[c] * t + phase[c]
+            cc, sc = math.cos(th), math.sin(th)
+            phs[0, c] = cc
+            phs[1, c] = sc
         for d in range(6):
             fh[d] += ramp * (diff_re[c, d] * cc - diff_im[c, d] * sc)
     # earth-axis velocities for the heading-line springs
@@ -186,13 +192,14 @@ def _rhs(
     ``mem`` the radiation memory of :func:`~.radiation_memory.memory_model`, ``flood`` the
     tuple of :func:`make_flood`, ``work`` that of :func:`make_sim_work`;
     ``has_diff`` False skips the (all-zero) diffraction forces. ``reuse``: t and y[0:6] are
-    those of the previous call, so its hull pressure forces (which depend on them alone) are
-    taken as they are instead of integrated again (stages 2 and 3 of the Nyström step).
+    those of the previous call, so its hull pressure forces and its diffraction phases (which
+    depend on them alone) are taken as they are instead of computed again (stages 2 and 3 of
+    the Nyström step; the same values, summed in the same order).
     ``advance``: the first stage of a step — the floodwater's sub-stepped models advance over
     the step first (:func:`~shipstab_cli.flooding.seam.flood_advance`; dprev (n,) the
     previous step's last-stage derivative, for the ship's acceleration).
     """
-    rot, fh, fb, nu_dot, amat, _, hkeep = work[0]
+    rot, fh, fb, nu_dot, amat, _, hkeep, phs = work[0]
     if reuse:
         for d in range(6):
             fh[d] = hkeep[d]
@@ -218,5 +225,5 @@ def _rhs(
     flood_stage(t, y, dy, base, par[P_RHO], par[P_G], par[P_COSB], par[P_SINB], rot,
                 tab, s0, 1.0 / ds, n_used, tw[1][slot, 1], flood, fh)
     _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
-            flood, rot, fh, fb, nu_dot, amat, s_g, ramp, has_diff, qdd)
+            flood, rot, fh, fb, nu_dot, amat, s_g, ramp, has_diff, qdd, reuse, phs)
     return eta_g
