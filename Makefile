@@ -33,6 +33,7 @@ bench: $(STAMP) $(PYC)
 	$(BIN)/python bench/bench_hydrostatics.py
 	$(BIN)/python bench/bench_dynamics.py
 	$(BIN)/python bench/bench_flooding.py
+	$(BIN)/python bench/bench_shallow_water.py  # the deck solver alone, ns per cell and sub-step
 	$(BIN)/python bench/bench_workloads.py
 	$(BIN)/python bench/bench_bem.py             # the Ro-Ro's first Capytaine solve, empty cache
 	$(BIN)/python bench/bench_res14.py --fresh   # ~15 min: the Ro-Ro's Res.14 matrix twice
