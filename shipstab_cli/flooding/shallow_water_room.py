@@ -463,22 +463,22 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
         act = sw_act[k0:k0 + n]
         cx, cy, bed = sw_geo[0, k0:k0 + n], sw_geo[1, k0:k0 + n], sw_geo[2, k0:k0 + n]
         h, hu, hv = sw_u[0, k0:k0 + n], sw_u[1, k0:k0 + n], sw_u[2, k0:k0 + n]
-        wk = work  # whole rows (n_max ≥ n cells): a column slice would not be contiguous, and
-        # the solver's loops vectorise only over contiguous rows
-        gn, gx, gy, bpot = wk[5], wk[6], wk[7], wk[16]
+        # the scratch's whole rows (n_max ≥ n cells): a column slice work[:, :n] would not be
+        # contiguous, and the solver's loops vectorise only over contiguous rows
+        gn, gx, gy, bpot = work[5], work[6], work[7], work[16]
         tau = 0.0
         # the sub-step's CFL rate from the normal gravity of the step's start (it changes by
         # ~|α| r dt within a step); the field itself at each sub-step's middle
         _gravity_minus(g, phi, theta, ax, ay, az, g0)
         head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
-        cube_roots(act, h, wk[17])
+        cube_roots(act, h, work[17])
         while tau < dt:
-            dts = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, wk[27]), tau,
+            dts = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, work[27]), tau,
                                   dt)
             ph, tt = phi + phid * (tau + 0.5 * dts), theta + thd * (tau + 0.5 * dts)
             _gravity_minus(g, ph, tt, ax, ay, az, g0)
             head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
-            substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts, wk)
+            substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts, work)
             _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, flood,
                       sw, dmom)
             tau += dts
