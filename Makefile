@@ -36,6 +36,7 @@ bench: $(STAMP) $(PYC)
 	$(BIN)/python bench/bench_shallow_water.py  # the deck solver alone, ns per cell and sub-step
 	$(BIN)/python bench/bench_workloads.py
 	$(BIN)/python bench/bench_bem.py             # the Ro-Ro's first Capytaine solve, empty cache
+	$(BIN)/python bench/bench_bem.py --fresh-tabulation  # ... and an empty Capytaine cache too
 	$(BIN)/python bench/bench_res14.py --fresh   # ~15 min: the Ro-Ro's Res.14 matrix twice
 	$(BIN)/python bench/bench_sweep_memory.py
 

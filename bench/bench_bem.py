@@ -15,9 +15,13 @@ one process with Capytaine's threads: ``bem_step=1, symmetric=False, precision="
 heading, about G); ``--reference FILE.npz`` (an ``--earlier --save`` file) prints the largest
 relative difference of each coefficient of tests/test_bem_speed_accuracy.py over all the
 database frequencies from 0.40 rad/s (the res14 seaways' lowest component) up.
-``make bench``; not part of ``make test``.
+``--fresh-tabulation`` also starts from an empty Capytaine cache (``CAPYTAINE_CACHE_DIR`` a
+temporary directory): the solve then includes the Green function's tabulation, computed once
+per machine and Capytaine version (:mod:`shipstab_cli.hydrodynamics.green_tabulation`), as on
+a new user's machine. ``make bench`` (both ways); not part of ``make test``.
 
-    .venv/bin/python bench/bench_bem.py [--earlier] [--save db.npz] [--reference ref.npz]
+    .venv/bin/python bench/bench_bem.py [--earlier] [--fresh-tabulation] [--save db.npz]
+        [--reference ref.npz]
 """
 
 from __future__ import annotations
@@ -68,7 +72,12 @@ def main() -> None:
     ap.add_argument("--earlier", action="store_true", help="the path before issue 17")
     ap.add_argument("--reference", type=Path, default=None,
                     help="compare with this .npz (written by --earlier --save)")
+    ap.add_argument("--fresh-tabulation", action="store_true",
+                    help="also an empty Capytaine cache (the Green-function tabulation timed)")
     args = ap.parse_args()
+    if args.fresh_tabulation:
+        cpt_tmp = tempfile.TemporaryDirectory(prefix="shipstab-bench-cpt-")
+        os.environ["CAPYTAINE_CACHE_DIR"] = cpt_tmp.name  # removed at exit
     earlier = dict(bem_step=1, symmetric=False, precision="float64") if args.earlier else {}
     if args.earlier:
         os.environ["SHIPSTAB_BEM_JOBS"] = "1"
@@ -89,7 +98,8 @@ def main() -> None:
     load1 = os.getloadavg()
     me, kids = cpu1[0] - cpu0[0], cpu1[1] - cpu0[1]
     m = db.meta
-    print(f"first BEM solve ({'earlier path' if args.earlier else 'default path'}), "
+    tab = ", Green-function tabulation included" if args.fresh_tabulation else ""
+    print(f"first BEM solve ({'earlier path' if args.earlier else 'default path'}{tab}), "
           f"{CASE.relative_to(ROOT)} at KG {kg} m (damaged start), {os.cpu_count()} cores")
     print(f"  panels: {m.get('n_panels')} hull + {m.get('n_lid_panels')} lid; "
           f"{m.get('n_bem_omega', db.omega.size)} BEM frequencies + infinity "

@@ -40,6 +40,7 @@ import numpy as np
 
 from ..geometry.mesh import TriMesh, merge_vertices
 from ..hydrostatics.kernel import clip_triangle, pose_vertices
+from .green_tabulation import green_function
 
 DOFS: tuple[str, ...] = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
 """Capytaine's rigid-body DOF names in the project's order (index 0..5)."""
@@ -742,7 +743,10 @@ def run_capytaine(
         joblib's loky backend; the problems of one frequency go to one process, which reuses
         its matrices and their LU decomposition for the 6 radiation and the diffraction
         problems); ``None``: :func:`default_bem_jobs`. With n_jobs > 1 each process runs one
-        thread, so the numbers do not depend on the machine's thread count.
+        thread, so the numbers do not depend on the machine's thread count. The Green
+        function's tabulation, when Capytaine's cache lacks it, is computed in as many
+        processes first (:mod:`.green_tabulation`; the same table); ``shipstab_solve_seconds``
+        includes it.
     precision : ``"float64"`` or ``"float32"``: Capytaine's ``Delhommeau(
         floating_point_precision=...)``, the precision of the influence matrices and of their
         LU decomposition. float32 takes ~3/4 of the CPU time (Ro-Ro, 2.4 against 3.1 s per
@@ -798,9 +802,10 @@ def run_capytaine(
             problems.append(cpt.DiffractionProblem(body=body, omega=float(w),
                                                    wave_direction=float(beta), rho=rho, g=g,
                                                    water_depth=depth_c))
-    solver = cpt.BEMSolver(green_function=cpt.Delhommeau(floating_point_precision=precision))
     t0 = time.perf_counter()
     jobs = default_bem_jobs(len(rad_omegas)) if n_jobs is None else max(1, int(n_jobs))
+    # the Green function's tabulation (once per machine) in ``jobs`` processes, not one
+    solver = cpt.BEMSolver(green_function=green_function(precision, jobs))
     if jobs > 1 and n_threads is None:
         n_threads = 1
     kwargs = {} if n_threads is None else {"n_threads": n_threads}

@@ -1,0 +1,131 @@
+"""Capytaine's Green function with its tabulation computed on several cores (issue 17).
+
+Capytaine's ``Delhommeau`` Green function interpolates the wave part of the deep-water Green
+function in a table of integrals over a grid of (r, z) points (Delhommeau 1987; Capytaine's
+``delhommeau_integrals.construct_tabulation``, 676 × 372 points of 1001 integration points
+each by default). Capytaine computes it once per machine and version on one core (18–20 s
+for float32 on the 2-core CI machine) and keeps it in its cache directory
+(``tabulation_<settings>.npz``): it is a large part of a user's first BEM solve. Every
+(r, z) point is an independent integral, so the table is computed here in interleaved slices
+of r, one per process, with Capytaine's own routine, and reassembled: the same array bit for bit as Capytaine's whole-grid call
+(``tests/test_green_tabulation.py``; also checked against the file Capytaine wrote itself),
+saved atomically under the name Capytaine loads it from (11 s on 2 cores). Nothing else of
+Capytaine is changed.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+
+def tabulation_settings() -> dict[str, Any]:
+    """Capytaine's default tabulation settings (``Delhommeau``'s keyword defaults)."""
+    from capytaine.green_functions.delhommeau import _default_parameters as d
+
+    return {k: d[k] for k in ("tabulation_nr", "tabulation_rmax", "tabulation_nz",
+                              "tabulation_zmin", "tabulation_nb_integration_points",
+                              "tabulation_grid_shape")}
+
+
+def tabulation_path(precision: str, settings: dict[str, Any],
+                    cache_dir: str | os.PathLike[str] | None = None) -> Path:
+    """The file Capytaine loads the tabulation of ``settings`` from (its
+    ``Delhommeau._create_or_load_tabulation`` naming), in ``cache_dir`` (default Capytaine's
+    cache directory, ``$XDG_CACHE_HOME/capytaine/<version>``)."""
+    if cache_dir is None:
+        from capytaine.green_functions.delhommeau import cache_directory
+
+        cache_dir = cache_directory()
+    s = settings
+    name = (f"tabulation_{precision}_{s['tabulation_grid_shape']}_{int(s['tabulation_nr'])}_"
+            f"{float(s['tabulation_rmax'])}_{int(s['tabulation_nz'])}_"
+            f"{float(s['tabulation_zmin'])}_{int(s['tabulation_nb_integration_points'])}.npz")
+    return Path(cache_dir) / name
+
+
+def _fortran(precision: str):
+    return importlib.import_module(f"capytaine.green_functions.Delhommeau_{precision}")
+
+
+def tabulation_grid(precision: str, settings: dict[str, Any]):
+    """(r_range (n_r,), z_range (n_z,)) of the tabulation, Capytaine's spacing."""
+    fc = _fortran(precision)
+    grid = {"legacy": fc.constants.legacy_grid,
+            "scaled_nemoh3": fc.constants.scaled_nemoh3_grid}[settings["tabulation_grid_shape"]]
+    di = fc.delhommeau_integrals
+    r = di.default_r_spacing(settings["tabulation_nr"], float(settings["tabulation_rmax"]), grid)
+    z = di.default_z_spacing(settings["tabulation_nz"], float(settings["tabulation_zmin"]), grid)
+    return r, z
+
+
+def tabulation_slice(precision: str, r_range, z_range, n_points: int):
+    """Capytaine's tabulated integrals at the points r_range × z_range: (n_r, n_z, 5)."""
+    return _fortran(precision).delhommeau_integrals.construct_tabulation(r_range, z_range,
+                                                                         int(n_points))
+
+
+def compute_tabulation(precision: str, settings: dict[str, Any], jobs: int):
+    """(r_range, z_range, values) of the tabulation, values computed in ``jobs`` processes
+    (joblib's loky when ``jobs`` > 1), each taking every ``jobs``-th r (the integrals cost more
+    at small r: 6.7 s for the first quarter of the default grid, 3.8 s for the last; interleaved,
+    the processes' shares are equal). Every point is computed as Capytaine computes it, so the
+    reassembled array equals Capytaine's own."""
+    import numpy as np
+
+    r, z = tabulation_grid(precision, settings)
+    n_pts = int(settings["tabulation_nb_integration_points"])
+    jobs = max(1, min(int(jobs), r.size))
+    if jobs == 1:
+        return r, z, tabulation_slice(precision, r, z, n_pts)
+    from joblib import Parallel, delayed
+
+    parts = Parallel(n_jobs=jobs, backend="loky")(
+        delayed(tabulation_slice)(precision, r[i::jobs], z, n_pts) for i in range(jobs))
+    values = np.empty((r.size, *parts[0].shape[1:]), dtype=parts[0].dtype)
+    for i, part in enumerate(parts):
+        values[i::jobs] = part
+    return r, z, values
+
+
+def ensure_tabulation(precision: str = "float64", jobs: int = 1,
+                      cache_dir: str | os.PathLike[str] | None = None,
+                      settings: dict[str, Any] | None = None) -> bool:
+    """Put the tabulation of ``settings`` (default Capytaine's) in Capytaine's cache unless it
+    is there, computed in ``jobs`` processes; returns whether it was computed. Written to a
+    temporary file and renamed (another process computing it at the same time only replaces
+    one complete file with another equal one)."""
+    import numpy as np
+
+    settings = tabulation_settings() if settings is None else settings
+    path = tabulation_path(precision, settings, cache_dir)
+    if path.exists():
+        return False
+    r, z, values = compute_tabulation(precision, settings, jobs)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.stem + ".", suffix=".tmp.npz", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez_compressed(fh, r_range=r, z_range=z, values=values)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # as Capytaine's own file (mkstemp makes it 0600)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return True
+
+
+def green_function(precision: str = "float64", jobs: int = 1):
+    """Capytaine's ``Delhommeau`` Green function (default settings, ``precision``), its
+    tabulation computed in ``jobs`` processes first when Capytaine's cache lacks it."""
+    import capytaine as cpt
+
+    cache_dir = tabulation_path(precision, tabulation_settings()).parent
+    if jobs > 1:
+        ensure_tabulation(precision, jobs, cache_dir)
+    return cpt.Delhommeau(floating_point_precision=precision, tabulation_cache_dir=str(cache_dir))
