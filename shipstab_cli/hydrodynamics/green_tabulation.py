@@ -3,14 +3,14 @@
 Capytaine's ``Delhommeau`` Green function interpolates the wave part of the deep-water Green
 function in a table of integrals over a grid of (r, z) points (Delhommeau 1987; Capytaine's
 ``delhommeau_integrals.construct_tabulation``, 676 × 372 points of 1001 integration points
-each by default). Capytaine computes it once per machine and version on one core (18–20 s
-for float32 on the 2-core CI machine) and keeps it in its cache directory
-(``tabulation_<settings>.npz``): it is a large part of a user's first BEM solve. Every
-(r, z) point is an independent integral, so the table is computed here in interleaved slices
-of r, one per process, with Capytaine's own routine, and reassembled: the same array bit for bit as Capytaine's whole-grid call
-(``tests/test_green_tabulation.py``; also checked against the file Capytaine wrote itself),
-saved atomically under the name Capytaine loads it from (11 s on 2 cores). Nothing else of
-Capytaine is changed.
+each by default). Capytaine computes it once per machine and version on one core (18–20 s for
+float32 on the 2-core CI machine) and keeps it in its cache directory
+(``tabulation_<settings>.npz``): it is a large part of a user's first BEM solve. Every (r, z)
+point is an independent integral, so the table is computed here in interleaved slices of r, one
+per process, with Capytaine's own routine, and reassembled: the same array bit for bit as
+Capytaine's whole-grid call (``tests/test_green_tabulation.py``; also checked against the file
+Capytaine wrote itself), saved atomically under the name Capytaine loads it from (11 s on 2
+cores). Nothing else of Capytaine is changed.
 """
 
 from __future__ import annotations
