@@ -154,6 +154,13 @@ def test_task_matrix_and_batches(tmp_path):
     assert auto_batch_size(5000, 2, 60, 0.1) == 64
     assert auto_batch_size(490, 2, 1800, 0.05) == 5  # 36000 steps a run: small batches
     assert auto_batch_size(3, 4, 60, 0.1) == 1
+    # guided: for several workers the batches shrink to single runs at the end, every task once
+    big = [Task(kg, 2.0, 5.0, r, "v") for kg in (6.0, 6.5, 7.0, 7.5) for r in range(70)]
+    sizes = [len(b.tasks) for b in make_batches(big, 22, jobs=2)]
+    assert sorted(t for b in make_batches(big, 22, jobs=2) for t in b.tasks) == big
+    assert sizes[0] == 22 and max(sizes) == 22 and sizes[-4:] == [1, 1, 1, 1]
+    assert all(a >= b for a, b in zip(sizes[-12:], sizes[-11:], strict=False))
+    assert [len(b.tasks) for b in make_batches(big, 22)] == [22, 22, 22, 4] * 4
 
 
 # -- results -----------------------------------------------------------------------------------

@@ -226,7 +226,8 @@ class _Runner:
         rows: list[dict[str, Any]] = []
         keep_rows = self.options.adaptive
         self.progress.start_runs()
-        for res in ex.map_unordered(run_batch, self.spec, make_batches(tasks, size)):
+        for res in ex.map_unordered(run_batch, self.spec, make_batches(
+                tasks, size, 1 if self.options.batch_size else ex.jobs)):
             self.out.write_part(res.rows, self.metadata)
             self.n_run += len(res.rows)
             for w in res.warnings:

@@ -78,14 +78,26 @@ def auto_batch_size(n_tasks: int, jobs: int, duration: float, time_step: float) 
     return max(1, min(_MAX_BATCH, by_time, by_count))
 
 
-def make_batches(tasks: Iterable[Task], size: int) -> list[Batch]:
+def make_batches(tasks: Iterable[Task], size: int, jobs: int = 1) -> list[Batch]:
     """Group sorted tasks by (variant, KG), then cut each group into batches of at most
-    ``size``."""
+    ``size``.
+
+    With ``jobs`` ≥ 2 workers the batches shrink toward the end (guided self-scheduling,
+    Polychronopoulos & Kuck 1987): each takes at most ⌈R / (2 jobs)⌉ of the R tasks not yet
+    batched, so the last batches are single runs and no worker is left waiting for another's
+    long last batch (the res14 sweep's 280 runs on 2 workers: batches of 22 down to 1). Which
+    batch a task lands in does not change its result (a run depends on its coordinates only).
+    """
     by_kg: dict[tuple[str, float], list[Task]] = {}
     for t in sorted(tasks, key=task_key):
         by_kg.setdefault((t.variant, t.kg), []).append(t)
+    remaining = sum(len(g) for g in by_kg.values())
     out = []
     for (variant, kg), group in by_kg.items():
-        for i in range(0, len(group), size):
-            out.append(Batch(kg, tuple(group[i:i + size]), variant))
+        i = 0
+        while i < len(group):
+            n = size if jobs < 2 else max(1, min(size, math.ceil(remaining / (2 * jobs))))
+            out.append(Batch(kg, tuple(group[i:i + n]), variant))
+            i += n
+            remaining -= len(out[-1].tasks)
     return out
