@@ -59,6 +59,36 @@ def test_lake_at_rest_on_a_tilted_floor(floor_deg, heel_deg):
     assert abs(h.sum() / h0.sum() - 1.0) <= 1e-12
 
 
+@pytest.mark.parametrize("floor_deg, heel_deg", [(0, 0), (10, 30)])
+def test_a_dry_room_is_left_exactly_as_it_is(floor_deg, heel_deg):
+    """The time loop skips the sub-step of a room without water (shallow_water_room, via
+    :func:`is_dry`): that is exact only if the sub-step leaves such a room as it is. Under
+    tilted gravity, a rotating field and a yaw rate: 50 sub-steps keep h, hu, hv all +0.0,
+    bit for bit, and the CFL rate is 0; one drop of water makes it wet."""
+    gr = _room((0.0, 20.0), (0.0, 10.0), cell=1.0)
+    bed = gr.bed + math.tan(math.radians(floor_deg)) * gr.cx
+    a = math.radians(heel_deg)
+    g0 = np.array([G * math.sin(a), 0.3, -G * math.cos(a)])
+    amat = np.array([[-0.01, 0.02, 0.0], [0.03, -0.02, 0.01], [0.0, -0.01, 0.0]])
+    work = SW.make_work(gr.act.size)
+    gn, gx, gy, bpot = work[5], work[6], work[7], work[16]
+    SW.head_field(gr.act, gr.cx, gr.cy, bed, g0, amat, gn, gx, gy, bpot)
+    h, hu, hv = np.zeros(gr.act.size), np.zeros(gr.act.size), np.zeros(gr.act.size)
+    assert SW.is_dry(gr.act, h, hu, hv)
+    assert SW.max_rate(gr.nx, gr.ny, gr.dx, gr.dy, gr.act, h, hu, hv, gn, work[27]) == 0.0
+    SW.cube_roots(gr.act, h, work[17])
+    for _ in range(50):
+        SW.substep(gr.nx, gr.ny, gr.dx, gr.dy, gr.act, h, hu, hv, gn, gx, gy, bpot, 0.05,
+                   0.012, 0.2, work)
+    zero = np.zeros(gr.act.size).tobytes()
+    assert h.tobytes() == zero and hu.tobytes() == zero and hv.tobytes() == zero
+    h[np.flatnonzero(gr.act)[7]] = 1e-9
+    assert not SW.is_dry(gr.act, h, hu, hv)
+    h[:] = 0.0
+    hv[np.flatnonzero(gr.act)[3]] = 1e-12
+    assert not SW.is_dry(gr.act, h, hu, hv)
+
+
 def _ritter(cell):
     """Dam break on a dry floor (Ritter 1892): h0 = 0.5 m behind x = 0 in a 200 m x 20 m
     room, t = 10 s. Returns the L1 depth error over the exact solution's span

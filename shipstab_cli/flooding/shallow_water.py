@@ -381,6 +381,19 @@ def _friction(act, h, hu, hv, gn, manning, dt, cbrt_h) -> None:
 
 
 @nb.njit(cache=True, error_model="numpy")
+def is_dry(act, h, hu, hv) -> bool:
+    """Whether no water cell holds water or momentum (h = hu = hv = 0 exactly in every cell
+    with act ≠ 0). Such a layer is left exactly as it is by :func:`substep` (every face dry:
+    zero HLL fluxes; every source and the friction proportional to h), and its CFL rate
+    (:func:`max_rate`) is 0, so a caller may skip both (``tests/test_shallow_water.py``
+    checks the no-op bit for bit). Counted as an integer sum, so the loop vectorises."""
+    n = 0
+    for k in range(act.shape[0]):
+        n += np.int64((act[k] != 0) & ((h[k] != 0.0) | (hu[k] != 0.0) | (hv[k] != 0.0)))
+    return n == 0
+
+
+@nb.njit(cache=True, error_model="numpy")
 def cube_roots(act, h, out) -> None:
     """out ← h^{1/3} of every water cell (for :func:`_friction`)."""
     for k in range(act.shape[0]):

@@ -47,7 +47,14 @@ import numpy as np
 
 from ..waves.table import _interp
 from .flow import panel_flow
-from .shallow_water import cube_roots, head_field, max_rate, sub_step_length, substep
+from .shallow_water import (
+    cube_roots,
+    head_field,
+    is_dry,
+    max_rate,
+    sub_step_length,
+    substep,
+)
 
 N_SUM = 24
 """Sums of a layer (:func:`layer_sums`): [0] mass (kg); [1:4] Σ m r; [4:10] Σ m r rᵀ (xx, yy,
@@ -473,12 +480,18 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
         head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
         cube_roots(act, h, work[17])
         while tau < dt:
-            dts = sub_step_length(max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, work[27]), tau,
-                                  dt)
+            # a room without water (a vehicle deck the sea has not reached yet) has a CFL
+            # rate of 0 and a sub-step leaves it as it is (:func:`is_dry`): only the
+            # openings' exchange over the rest of the step, which may bring the first water
+            dry = is_dry(act, h, hu, hv)
+            rate = 0.0 if dry else max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, work[27])
+            dts = sub_step_length(rate, tau, dt)
             ph, tt = phi + phid * (tau + 0.5 * dts), theta + thd * (tau + 0.5 * dts)
             _gravity_minus(g, ph, tt, ax, ay, az, g0)
             head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
-            substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts, work)
+            if not dry:
+                substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts,
+                        work)
             _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, flood,
                       sw, dmom)
             tau += dts
