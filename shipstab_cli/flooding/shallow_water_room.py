@@ -486,10 +486,10 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
             dry = is_dry(act, h, hu, hv)
             rate = 0.0 if dry else max_rate(nx, ny, dx, dy, act, h, hu, hv, gn, work[27])
             dts = sub_step_length(rate, tau, dt)
-            ph, tt = phi + phid * (tau + 0.5 * dts), theta + thd * (tau + 0.5 * dts)
-            _gravity_minus(g, ph, tt, ax, ay, az, g0)
-            head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
-            if not dry:
+            if not dry:  # the field at the sub-step's middle: only the sub-step reads it
+                ph, tt = phi + phid * (tau + 0.5 * dts), theta + thd * (tau + 0.5 * dts)
+                _gravity_minus(g, ph, tt, ax, ay, az, g0)
+                head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
                 substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts,
                         work)
             _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, flood,

@@ -124,8 +124,9 @@ def green_function(precision: str = "float64", jobs: int = 1):
     """Capytaine's ``Delhommeau`` Green function (default settings, ``precision``), its
     tabulation computed in ``jobs`` processes first when Capytaine's cache lacks it."""
     import capytaine as cpt
+    from capytaine.green_functions.delhommeau import cache_directory
 
-    cache_dir = tabulation_path(precision, tabulation_settings()).parent
+    cache_dir = cache_directory()  # at call time (Delhommeau's default is fixed at import)
     if jobs > 1:
         ensure_tabulation(precision, jobs, cache_dir)
-    return cpt.Delhommeau(floating_point_precision=precision, tabulation_cache_dir=str(cache_dir))
+    return cpt.Delhommeau(floating_point_precision=precision, tabulation_cache_dir=cache_dir)

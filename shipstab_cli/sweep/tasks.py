@@ -97,7 +97,8 @@ def make_batches(tasks: Iterable[Task], size: int, jobs: int = 1) -> list[Batch]
         i = 0
         while i < len(group):
             n = size if jobs < 2 else max(1, min(size, math.ceil(remaining / (2 * jobs))))
-            out.append(Batch(kg, tuple(group[i:i + n]), variant))
+            batch = tuple(group[i:i + n])
+            out.append(Batch(kg, batch, variant))
             i += n
-            remaining -= len(out[-1].tasks)
+            remaining -= len(batch)
     return out
