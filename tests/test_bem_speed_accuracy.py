@@ -204,3 +204,32 @@ def test_mirror_test_without_scipy_agrees_with_the_nearest_neighbour_test():
         assert mirror_symmetric(mesh(v)) == expected
     ship = _ship(load_case(CASE))
     assert mirror_symmetric(ship.hull) and nearest(ship.hull.vertices)
+
+
+def test_frequencies_dealt_to_processes_give_capytaines_own_results_bit_for_bit():
+    """:func:`~shipstab_cli.hydrodynamics.bem.solve_in_processes` (one task per process, its
+    frequencies dealt out in turn) solves each problem exactly as Capytaine's own sequential
+    ``solve_all``: the symmetric box with its lid, three frequencies and ∞, in two processes
+    against one process — equal bit for bit, every problem present once, in its place."""
+    import capytaine as cpt
+
+    from shipstab_cli.hydrodynamics.bem import frequency_chunks
+
+    verts, faces = _symmetric_box()
+    w = np.array([0.5, 0.9, 1.3])
+    kw = dict(progress=False, symmetric=True, precision="float32")
+    args = (verts, faces, w, np.array([math.pi / 2]), 1025.0, 9.81, math.inf, np.zeros(3))
+    one = run_capytaine(*args, n_jobs=1, n_threads=1, **kw)
+    two = run_capytaine(*args, n_jobs=2, **kw)
+    assert one.attrs["shipstab_n_jobs"] == 1 and two.attrs["shipstab_n_jobs"] == 2
+    for var in ("added_mass", "radiation_damping", "diffraction_force", "Froude_Krylov_force"):
+        a, b = np.asarray(one[var].values), np.asarray(two[var].values)
+        assert np.isfinite(a).sum() > 0 and np.array_equal(a, b, equal_nan=True), var
+    body = cpt.FloatingBody(mesh=cpt.mesh_sphere(radius=1.0, resolution=(4, 4)).immersed_part(),
+                            dofs=cpt.rigid_body_dofs())
+    pbs = [cpt.RadiationProblem(body=body, omega=om, radiating_dof=d)
+           for om in (0.5, np.inf, 1.5, 1.0, 2.0) for d in ("Heave", "Roll")]
+    chunks = frequency_chunks(pbs, 2)
+    assert [[float(p.omega) for p in c][::2] for c in chunks] == [[0.5, 1.5, np.inf], [1.0, 2.0]]
+    assert sorted(id(p) for c in chunks for p in c) == sorted(id(p) for p in pbs)
+    assert len(frequency_chunks(pbs[:2], 4)) == 1

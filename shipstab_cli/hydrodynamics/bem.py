@@ -739,11 +739,11 @@ def run_capytaine(
         panels were split along different diagonals: on the Ro-Ro's mesh up to 1.6 % in its
         coefficients, tests/test_bem_speed_accuracy.py). ``rotation_centre`` must lie on
         y = 0.
-    n_jobs : processes for Capytaine's own parallel resolution (``solve_all(n_jobs=...)``,
-        joblib's loky backend; the problems of one frequency go to one process, which reuses
-        its matrices and their LU decomposition for the 6 radiation and the diffraction
-        problems); ``None``: :func:`default_bem_jobs`. With n_jobs > 1 each process runs one
-        thread, so the numbers do not depend on the machine's thread count. The Green
+    n_jobs : processes (joblib's loky; :func:`solve_in_processes`: each takes every n_jobs-th
+        frequency, and the problems of one frequency reuse its matrices and their LU
+        decomposition for the 6 radiation and the diffraction problems); ``None``:
+        :func:`default_bem_jobs`. With n_jobs > 1 each process runs one thread, so the numbers
+        do not depend on the machine's thread count (and equal one process's bit for bit). The Green
         function's tabulation, when Capytaine's cache lacks it, is computed in as many
         processes first (:mod:`.green_tabulation`; the same table); ``shipstab_solve_seconds``
         includes it.
@@ -806,10 +806,12 @@ def run_capytaine(
     jobs = default_bem_jobs(len(rad_omegas)) if n_jobs is None else max(1, int(n_jobs))
     # the Green function's tabulation (once per machine) in ``jobs`` processes, not one
     solver = cpt.BEMSolver(green_function=green_function(precision, jobs))
-    if jobs > 1 and n_threads is None:
-        n_threads = 1
-    kwargs = {} if n_threads is None else {"n_threads": n_threads}
-    results = solver.solve_all(problems, progress_bar=progress, n_jobs=jobs, **kwargs)
+    if jobs > 1:
+        results = solve_in_processes(solver, problems, jobs,
+                                     1 if n_threads is None else int(n_threads), progress)
+    else:
+        kwargs = {} if n_threads is None else {"n_threads": n_threads}
+        results = solver.solve_all(problems, progress_bar=progress, n_jobs=1, **kwargs)
     elapsed = time.perf_counter() - t0
     ds = cpt.assemble_dataset(results, hydrostatics=False)
     ds = ds.sel(radiating_dof=list(DOFS), influenced_dof=list(DOFS))
@@ -825,6 +827,71 @@ def run_capytaine(
     ds.attrs["shipstab_precision"] = str(precision)
     ds.attrs["shipstab_n_jobs"] = int(jobs)
     return ds
+
+
+def frequency_chunks(problems: list, jobs: int) -> list[list]:
+    """The problems split into ``jobs`` lists for :func:`solve_in_processes`: the frequencies
+    (ω = ∞ last), in increasing order, dealt out in turn — each list holds every problem of its
+    frequencies (so a process builds each frequency's matrices once) and about the same number
+    of them (their costs are about equal; ∞, the cheapest, goes to the last list). Empty lists
+    are dropped; the problems keep their order within a frequency."""
+    by_omega: dict[float, list] = {}
+    for pb in problems:
+        by_omega.setdefault(float(pb.omega), []).append(pb)
+    omegas = sorted(by_omega)
+    chunks: list[list] = [[] for _ in range(max(1, int(jobs)))]
+    for i, w in enumerate(omegas):
+        chunks[i % len(chunks)].extend(by_omega[w])
+    return [c for c in chunks if c]
+
+
+def _solve_chunk(solver, problems: list) -> list:
+    """Solve ``problems`` in this (worker) process, one after another (Capytaine's sequential
+    ``solve_all``; its warnings of the mesh resolution kept off the output as in
+    :func:`run_capytaine`)."""
+    logging.getLogger("capytaine").setLevel(logging.ERROR)
+    return solver.solve_all(problems, n_jobs=1, progress_bar=False)
+
+
+def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
+                       progress: bool = False) -> list:
+    """Capytaine's ``solver.solve_all(problems)`` in ``jobs`` loky processes of ``n_threads``
+    threads each, one :func:`frequency_chunks` list per process; the results in the order of
+    ``problems``.
+
+    Capytaine's own ``solve_all(n_jobs=...)`` sends each frequency to a process as a task of
+    its own; the body arrives with every task anew, and the first matrix build of a
+    ``ReflectionSymmetricMesh`` body merges its halves into a plain mesh (Capytaine's
+    ``merged``, cached on the mesh object only): with the lid, 0.6 s of Python mesh cleaning
+    per frequency on the Ro-Ro, a fifth of its solve. One task per process merges once. Each
+    frequency is solved as there (its own matrices, one LU decomposition for its radiation and
+    diffraction problems, one thread): the same results bit for bit
+    (tests/test_bem_speed_accuracy.py)."""
+    import joblib
+
+    chunks = frequency_chunks(problems, jobs)
+    with joblib.parallel_config(backend="loky", inner_max_num_threads=n_threads):
+        parts = joblib.Parallel(n_jobs=len(chunks), return_as="generator")(
+            joblib.delayed(_solve_chunk)(solver, chunk) for chunk in chunks)
+        if progress:
+            from rich.progress import track
+
+            parts = track(parts, total=len(chunks),
+                          description=f"Solving BEM problems with {len(chunks)} processes:")
+        solved = [r for part in parts for r in part]
+    # the results hold copies of the problems: matched by their parameters
+    index = {_problem_key(pb): i for i, pb in enumerate(problems)}
+    out: list = [None] * len(problems)
+    for r in solved:
+        out[index[_problem_key(r.problem)]] = r
+    return out
+
+
+def _problem_key(pb) -> tuple:
+    """(kind, ω, radiating DOF, wave direction) of a Capytaine problem."""
+    beta = getattr(pb, "wave_direction", None)
+    return (type(pb).__name__, float(pb.omega), getattr(pb, "radiating_dof", None),
+            None if beta is None else float(beta))
 
 
 def default_bem_jobs(n_groups: int | None = None) -> int:

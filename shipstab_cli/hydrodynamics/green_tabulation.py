@@ -81,10 +81,14 @@ def compute_tabulation(precision: str, settings: dict[str, Any], jobs: int):
     jobs = max(1, min(int(jobs), r.size))
     if jobs == 1:
         return r, z, tabulation_slice(precision, r, z, n_pts)
-    from joblib import Parallel, delayed
+    import joblib
 
-    parts = Parallel(n_jobs=jobs, backend="loky")(
-        delayed(tabulation_slice)(precision, r[i::jobs], z, n_pts) for i in range(jobs))
+    # one thread per process, as the BEM solve's (``bem.solve_in_processes``): the same loky
+    # workers then go on to the solve, with Capytaine imported
+    with joblib.parallel_config(backend="loky", inner_max_num_threads=1):
+        parts = joblib.Parallel(n_jobs=jobs)(
+            joblib.delayed(tabulation_slice)(precision, r[i::jobs], z, n_pts)
+            for i in range(jobs))
     values = np.empty((r.size, *parts[0].shape[1:]), dtype=parts[0].dtype)
     for i, part in enumerate(parts):
         values[i::jobs] = part
