@@ -21,26 +21,34 @@ $(PYC): $(STAMP) $(shell find shipstab_cli -name '*.py')
 	$(BIN)/python -m compileall -q shipstab_cli
 	touch $(PYC)
 
-setup: $(STAMP) $(PYC)
+# Capytaine's Green-function table (once per installed Capytaine version, ~11 s on 2 cores):
+# computed here with the rest of the installation, into .venv/share/shipstab, so that the
+# first BEM solve does not (issue 17; shipstab_cli/hydrodynamics/green_tabulation.py).
+TAB    := $(VENV)/.tabulated
+$(TAB): $(STAMP)
+	$(BIN)/python -m shipstab_cli.hydrodynamics.green_tabulation
+	touch $(TAB)
 
-test: $(STAMP) $(PYC)
+setup: $(STAMP) $(PYC) $(TAB)
+
+test: $(STAMP) $(PYC) $(TAB)
 	$(BIN)/pytest -q
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
 
-bench: $(STAMP) $(PYC)
+bench: $(STAMP) $(PYC) $(TAB)
 	$(BIN)/python bench/bench_hydrostatics.py
 	$(BIN)/python bench/bench_dynamics.py
 	$(BIN)/python bench/bench_flooding.py
 	$(BIN)/python bench/bench_shallow_water.py  # the deck solver alone, ns per cell and sub-step
 	$(BIN)/python bench/bench_workloads.py
 	$(BIN)/python bench/bench_bem.py             # the Ro-Ro's first Capytaine solve, empty cache
-	$(BIN)/python bench/bench_bem.py --fresh-tabulation  # ... and an empty Capytaine cache too
+	$(BIN)/python bench/bench_bem.py --fresh-tabulation  # ... and no Green-function table
 	$(BIN)/python bench/bench_res14.py --fresh   # ~15 min: the Ro-Ro's Res.14 matrix twice
 	$(BIN)/python bench/bench_sweep_memory.py
 
-demo: $(STAMP) $(PYC)
+demo: $(STAMP) $(PYC) $(TAB)
 	$(BIN)/shipstab validate cases/roro_ntua.yaml
 	$(BIN)/shipstab hydrostatics cases/roro_ntua.yaml --kg 6.914
 	$(BIN)/shipstab hydrostatics cases/roro_ntua.yaml --kg 6.914 --damaged
@@ -65,7 +73,7 @@ clean-cache:
 # (made when missing: `shipstab sweep cases/roro_ntua.yaml --preset res14`, ~12 min on 2 cores).
 SWEEP ?= out/roro-res14
 .PHONY: validate
-validate: $(STAMP) $(PYC)
+validate: $(STAMP) $(PYC) $(TAB)
 	test -f $(SWEEP)/boundary.parquet || \
 		$(BIN)/shipstab sweep cases/roro_ntua.yaml --preset res14 -j 2 -o $(SWEEP) --quiet
 	$(BIN)/python validation/dtmb5415.py

@@ -15,10 +15,12 @@ one process with Capytaine's threads: ``bem_step=1, symmetric=False, precision="
 heading, about G); ``--reference FILE.npz`` (an ``--earlier --save`` file) prints the largest
 relative difference of each coefficient of tests/test_bem_speed_accuracy.py over all the
 database frequencies from 0.40 rad/s (the res14 seaways' lowest component) up.
-``--fresh-tabulation`` also starts from an empty Capytaine cache (``CAPYTAINE_CACHE_DIR`` a
-temporary directory): the solve then includes the Green function's tabulation, computed once
-per machine and Capytaine version (:mod:`shipstab_cli.hydrodynamics.green_tabulation`), as on
-a new user's machine. ``make bench`` (both ways); not part of ``make test``.
+``--fresh-tabulation`` also starts without Capytaine's Green-function table: an empty
+Capytaine cache (``CAPYTAINE_CACHE_DIR`` a temporary directory) and no installed table
+(``SHIPSTAB_TABULATION_DIR`` empty; ``make setup`` computes one into the environment): the
+solve then includes the tabulation, computed once per machine and Capytaine version
+(:mod:`shipstab_cli.hydrodynamics.green_tabulation`), as for shipstab installed without
+``make``. ``make bench`` (both ways); not part of ``make test``.
 
     .venv/bin/python bench/bench_bem.py [--earlier] [--fresh-tabulation] [--save db.npz]
         [--reference ref.npz]
@@ -78,6 +80,7 @@ def main() -> None:
     if args.fresh_tabulation:
         cpt_tmp = tempfile.TemporaryDirectory(prefix="shipstab-bench-cpt-")
         os.environ["CAPYTAINE_CACHE_DIR"] = cpt_tmp.name  # removed at exit
+        os.environ["SHIPSTAB_TABULATION_DIR"] = ""  # and no installed table
     earlier = dict(bem_step=1, symmetric=False, precision="float64") if args.earlier else {}
     if args.earlier:
         os.environ["SHIPSTAB_BEM_JOBS"] = "1"

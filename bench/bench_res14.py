@@ -3,12 +3,15 @@
 ``shipstab sweep cases/roro_ntua.yaml --preset res14 -j 2`` (4 KG x 7 Hs x 10 realisations of
 1800 s = 280 runs) as a subprocess, with the hydrodynamic database and the start-up caches in
 place (``cached``) and, with ``--fresh``, also from empty caches (a temporary
-``SHIPSTAB_CACHE_DIR`` and ``XDG_CACHE_HOME``: the first Capytaine solve included). Prints the
+``SHIPSTAB_CACHE_DIR`` and ``XDG_CACHE_HOME``: the first Capytaine solve included; Capytaine's
+Green-function table is part of the installation, ``make setup``, and stays — with
+``--without-table`` too it is computed as well, as for shipstab installed without ``make``:
+``SHIPSTAB_TABULATION_DIR`` empty). Prints the
 wall time, the runs per minute and the real-time factor per run and per core (simulated
 seconds of all runs over wall time x jobs). Takes about 7 minutes per sweep on the 2-core
 machine; not part of ``make test``.
 
-    .venv/bin/python bench/bench_res14.py [--fresh] [--jobs 2] [--preset res14]
+    .venv/bin/python bench/bench_res14.py [--fresh [--without-table]] [--jobs 2] [--preset res14]
 """
 
 from __future__ import annotations
@@ -47,12 +50,16 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--preset", default="res14")
     ap.add_argument("--fresh", action="store_true", help="also from empty caches")
+    ap.add_argument("--without-table", action="store_true",
+                    help="with --fresh: and no installed Green-function table")
     args = ap.parse_args()
     cases = [("cached", dict(os.environ))]
     if args.fresh:
         tmp = tempfile.mkdtemp(prefix="shipstab-bench-cache-")
-        cases.append(("fresh caches", {**os.environ, "SHIPSTAB_CACHE_DIR": tmp,
-                                       "XDG_CACHE_HOME": tmp}))
+        env = {**os.environ, "SHIPSTAB_CACHE_DIR": tmp, "XDG_CACHE_HOME": tmp}
+        if args.without_table:
+            env["SHIPSTAB_TABULATION_DIR"] = ""
+        cases.append(("fresh caches", env))
     print(f"shipstab sweep {CASE.relative_to(ROOT)} --preset {args.preset} -j {args.jobs} "
           f"({os.cpu_count()} cores)")
     for label, env in cases:

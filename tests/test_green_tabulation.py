@@ -4,6 +4,8 @@ routine over the whole grid, saved where Capytaine's Delhommeau loads it from.""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -59,3 +61,36 @@ def test_default_settings_are_capytaines():
     assert all(s[k] == _default_parameters[k] for k in s)
     name = gt.tabulation_path("float64", s, "/x").name
     assert name == "tabulation_float64_scaled_nemoh3_676_100.0_372_-251.0_1001.npz"
+
+
+def test_the_installed_tabulation_is_used_when_it_is_there(tmp_path, monkeypatch):
+    """``make setup`` puts the table into the environment (the module's ``main``); a solve
+    then loads it from there and computes none; without one (``SHIPSTAB_TABULATION_DIR``
+    empty) it is computed into Capytaine's cache directory as before."""
+    from capytaine.green_functions.delhommeau import Delhommeau
+
+    monkeypatch.setattr(gt, "tabulation_settings", lambda: dict(SMALL))
+    inst, user = tmp_path / "installed", tmp_path / "user"
+    monkeypatch.setenv("CAPYTAINE_CACHE_DIR", str(user))
+    monkeypatch.setenv("SHIPSTAB_TABULATION_DIR", str(inst))
+    assert gt.installed_dir() == inst
+    assert gt.main(["--precision", "float64", "--jobs", "2"]) == 0
+    assert gt.tabulation_path("float64", SMALL, inst).is_file()
+
+    def no_tabulation(*args, **kwargs):
+        raise AssertionError("Capytaine computed the tabulation instead of loading it")
+
+    monkeypatch.setattr(Delhommeau, "_create_tabulation", no_tabulation)
+    g = gt.green_function("float64", jobs=2)
+    assert g.tabulation_cache_dir == str(inst)
+    assert not list(user.rglob("tabulation_*"))
+    monkeypatch.undo()
+    monkeypatch.setattr(gt, "tabulation_settings", lambda: dict(SMALL))
+    monkeypatch.setenv("CAPYTAINE_CACHE_DIR", str(user))
+    monkeypatch.setenv("SHIPSTAB_TABULATION_DIR", "")
+    assert gt.installed_dir() is None
+    g = gt.green_function("float64", jobs=2)
+    assert Path(g.tabulation_cache_dir).parent == user  # Capytaine's <cache>/<version>
+    assert gt.tabulation_path("float64", SMALL, g.tabulation_cache_dir).is_file()
+    own = Delhommeau(tabulation_cache_dir=None, **SMALL)
+    assert np.array_equal(g.tabulated_integrals, own.tabulated_integrals)

@@ -11,12 +11,21 @@ per process, with Capytaine's own routine, and reassembled: the same array bit f
 Capytaine's whole-grid call (``tests/test_green_tabulation.py``; also checked against the file
 Capytaine wrote itself), saved atomically under the name Capytaine loads it from (11 s on 2
 cores). Nothing else of Capytaine is changed.
+
+The table belongs to the installed Capytaine, so ``make setup`` computes it with the rest of
+the installation (``python -m shipstab_cli.hydrodynamics.green_tabulation``: the precision the
+BEM path uses, float32) into :func:`installed_dir`, inside the environment; a solve loads it
+from there when it is there, otherwise from (or into) Capytaine's own cache directory. So the
+first BEM solve on a machine set up with ``make`` does not compute it, and a cleared user cache
+does not lose it.
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -124,13 +133,66 @@ def ensure_tabulation(precision: str = "float64", jobs: int = 1,
     return True
 
 
+def installed_dir() -> Path | None:
+    """The directory of the installed tabulation: ``SHIPSTAB_TABULATION_DIR`` when set (an
+    empty value: none), else ``<sys.prefix>/share/shipstab/capytaine-<version>`` (the
+    environment shipstab runs in; per Capytaine version, as Capytaine's own cache)."""
+    env = os.environ.get("SHIPSTAB_TABULATION_DIR")
+    if env is not None:
+        return Path(env) if env.strip() else None
+    from capytaine import __version__
+
+    return Path(sys.prefix) / "share" / "shipstab" / f"capytaine-{__version__}"
+
+
 def green_function(precision: str = "float64", jobs: int = 1):
-    """Capytaine's ``Delhommeau`` Green function (default settings, ``precision``), its
-    tabulation computed in ``jobs`` processes first when Capytaine's cache lacks it."""
+    """Capytaine's ``Delhommeau`` Green function (default settings, ``precision``), with its
+    tabulation from :func:`installed_dir` when the table is there, else from Capytaine's cache
+    directory — computed there first in ``jobs`` processes when it is missing (``jobs`` 1:
+    by Capytaine itself)."""
     import capytaine as cpt
     from capytaine.green_functions.delhommeau import cache_directory
 
-    cache_dir = cache_directory()  # at call time (Delhommeau's default is fixed at import)
-    if jobs > 1:
-        ensure_tabulation(precision, jobs, cache_dir)
-    return cpt.Delhommeau(floating_point_precision=precision, tabulation_cache_dir=cache_dir)
+    settings = tabulation_settings()
+    inst = installed_dir()
+    if inst is not None and tabulation_path(precision, settings, inst).is_file():
+        cache_dir = str(inst)
+    else:
+        cache_dir = cache_directory()  # at call time (Delhommeau's default is fixed at import)
+        if jobs > 1:
+            ensure_tabulation(precision, jobs, cache_dir, settings)
+    return cpt.Delhommeau(floating_point_precision=precision, tabulation_cache_dir=cache_dir,
+                          **settings)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m shipstab_cli.hydrodynamics.green_tabulation``: put the tabulation into
+    :func:`installed_dir` (``make setup``); prints what it did."""
+    import time
+
+    from .bem import default_bem_jobs
+
+    ap = argparse.ArgumentParser(description="Compute Capytaine's Green-function tabulation "
+                                 "for this installation.")
+    ap.add_argument("--precision", action="append", choices=("float32", "float64"),
+                    help="table precision (repeatable; default float32, the BEM path's)")
+    ap.add_argument("--jobs", type=int, default=None, help="processes (default: the cores)")
+    ap.add_argument("--dir", type=Path, default=None, help="target (default: installed_dir())")
+    args = ap.parse_args(argv)
+    target = args.dir if args.dir is not None else installed_dir()
+    if target is None:
+        print("SHIPSTAB_TABULATION_DIR is empty: no installed tabulation", file=sys.stderr)
+        return 2
+    jobs = default_bem_jobs() if args.jobs is None else max(1, args.jobs)
+    for precision in args.precision or ["float32"]:
+        t0 = time.perf_counter()
+        done = ensure_tabulation(precision, jobs, target)
+        path = tabulation_path(precision, tabulation_settings(), target)
+        what = (f"computed in {time.perf_counter() - t0:.1f} s ({jobs} processes)" if done
+                else "present")
+        print(f"shipstab: Capytaine's {precision} Green-function tabulation {what}: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
