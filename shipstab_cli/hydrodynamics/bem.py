@@ -884,6 +884,8 @@ def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
     out: list = [None] * len(problems)
     for r in solved:
         out[index[_problem_key(r.problem)]] = r
+    if len(index) != len(problems) or any(r is None for r in out):
+        raise RuntimeError("BEM problems lost or repeated between the processes")
     return out
 
 
