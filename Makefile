@@ -25,7 +25,7 @@ $(PYC): $(STAMP) $(shell find shipstab_cli -name '*.py')
 # computed here with the rest of the installation, into .venv/share/shipstab, so that the
 # first BEM solve does not (issue 17; shipstab_cli/hydrodynamics/green_tabulation.py).
 TAB    := $(VENV)/.tabulated
-$(TAB): $(STAMP)
+$(TAB): $(STAMP) $(wildcard $(VENV)/lib/python*/site-packages/capytaine-*.dist-info/METADATA)
 	$(BIN)/python -m shipstab_cli.hydrodynamics.green_tabulation
 	touch $(TAB)
 

@@ -53,6 +53,8 @@ def main() -> None:
     ap.add_argument("--without-table", action="store_true",
                     help="with --fresh: and no installed Green-function table")
     args = ap.parse_args()
+    if args.without_table and not args.fresh:
+        ap.error("--without-table goes with --fresh")
     cases = [("cached", dict(os.environ))]
     if args.fresh:
         tmp = tempfile.mkdtemp(prefix="shipstab-bench-cache-")

@@ -210,10 +210,13 @@ def test_frequencies_dealt_to_processes_give_capytaines_own_results_bit_for_bit(
     """:func:`~shipstab_cli.hydrodynamics.bem.solve_in_processes` (one task per process, its
     frequencies dealt out in turn) solves each problem exactly as Capytaine's own sequential
     ``solve_all``: the symmetric box with its lid, three frequencies and ∞, in two processes
-    against one process — equal bit for bit, every problem present once, in its place."""
+    against one process — equal bit for bit, NaN only where there is no problem (diffraction
+    at ∞); every problem's result once and in its place, also for problems given out of
+    frequency order with two headings."""
     import capytaine as cpt
 
-    from shipstab_cli.hydrodynamics.bem import frequency_chunks
+    from shipstab_cli.hydrodynamics.bem import frequency_chunks, solve_in_processes
+    from shipstab_cli.hydrodynamics.green_tabulation import green_function
 
     verts, faces = _symmetric_box()
     w = np.array([0.5, 0.9, 1.3])
@@ -224,12 +227,28 @@ def test_frequencies_dealt_to_processes_give_capytaines_own_results_bit_for_bit(
     assert one.attrs["shipstab_n_jobs"] == 1 and two.attrs["shipstab_n_jobs"] == 2
     for var in ("added_mass", "radiation_damping", "diffraction_force", "Froude_Krylov_force"):
         a, b = np.asarray(one[var].values), np.asarray(two[var].values)
-        assert np.isfinite(a).sum() > 0 and np.array_equal(a, b, equal_nan=True), var
+        assert np.array_equal(a, b, equal_nan=True), var
+        finite = np.isfinite(a)
+        if var in ("diffraction_force", "Froude_Krylov_force"):
+            assert finite[:3].all() and not finite[3:].any(), var  # ω = ∞ has no diffraction
+        else:
+            assert finite.all(), var
+
     body = cpt.FloatingBody(mesh=cpt.mesh_sphere(radius=1.0, resolution=(4, 4)).immersed_part(),
                             dofs=cpt.rigid_body_dofs())
     pbs = [cpt.RadiationProblem(body=body, omega=om, radiating_dof=d)
            for om in (0.5, np.inf, 1.5, 1.0, 2.0) for d in ("Heave", "Roll")]
     chunks = frequency_chunks(pbs, 2)
-    assert [[float(p.omega) for p in c][::2] for c in chunks] == [[0.5, 1.5, np.inf], [1.0, 2.0]]
-    assert sorted(id(p) for c in chunks for p in c) == sorted(id(p) for p in pbs)
+    assert [[float(pbs[i].omega) for i in c][::2] for c in chunks] == [[0.5, 1.5, np.inf],
+                                                                        [1.0, 2.0]]
+    assert sorted(i for c in chunks for i in c) == list(range(len(pbs)))
     assert len(frequency_chunks(pbs[:2], 4)) == 1
+    pbs = [cpt.DiffractionProblem(body=body, omega=om, wave_direction=b)
+           for om in (1.5, 0.5, 1.0) for b in (0.0, math.pi / 2)] + pbs[:4]
+    solver = cpt.BEMSolver(green_function=green_function("float32", 1))
+    out = solve_in_processes(solver, pbs, 2)
+    assert len(out) == len(pbs)
+    for pb, r in zip(pbs, out, strict=True):
+        assert type(r.problem) is type(pb) and r.problem.omega == pb.omega
+        assert getattr(r.problem, "wave_direction", None) == getattr(pb, "wave_direction", None)
+        assert getattr(r.problem, "radiating_dof", None) == getattr(pb, "radiating_dof", None)

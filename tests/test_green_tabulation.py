@@ -67,8 +67,14 @@ def test_the_installed_tabulation_is_used_when_it_is_there(tmp_path, monkeypatch
     """``make setup`` puts the table into the environment (the module's ``main``); a solve
     then loads it from there and computes none; without one (``SHIPSTAB_TABULATION_DIR``
     empty) it is computed into Capytaine's cache directory as before."""
+    import sys
+
+    import capytaine
     from capytaine.green_functions.delhommeau import Delhommeau
 
+    monkeypatch.delenv("SHIPSTAB_TABULATION_DIR", raising=False)
+    assert gt.installed_dir() == (Path(sys.prefix) / "share" / "shipstab"
+                                  / f"capytaine-{capytaine.__version__}")
     monkeypatch.setattr(gt, "tabulation_settings", lambda: dict(SMALL))
     inst, user = tmp_path / "installed", tmp_path / "user"
     monkeypatch.setenv("CAPYTAINE_CACHE_DIR", str(user))

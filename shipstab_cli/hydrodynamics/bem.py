@@ -829,28 +829,35 @@ def run_capytaine(
     return ds
 
 
-def frequency_chunks(problems: list, jobs: int) -> list[list]:
-    """The problems split into ``jobs`` lists for :func:`solve_in_processes`: the frequencies
-    (ω = ∞ last), in increasing order, dealt out in turn — each list holds every problem of its
-    frequencies (so a process builds each frequency's matrices once) and about the same number
-    of them (their costs are about equal; ∞, the cheapest, goes to the last list). Empty lists
-    are dropped; the problems keep their order within a frequency."""
-    by_omega: dict[float, list] = {}
-    for pb in problems:
-        by_omega.setdefault(float(pb.omega), []).append(pb)
-    omegas = sorted(by_omega)
-    chunks: list[list] = [[] for _ in range(max(1, int(jobs)))]
-    for i, w in enumerate(omegas):
-        chunks[i % len(chunks)].extend(by_omega[w])
+def frequency_chunks(problems: list, jobs: int) -> list[list[int]]:
+    """The positions of ``problems`` split into at most ``jobs`` lists for
+    :func:`solve_in_processes`: the finite frequencies in increasing order dealt out in turn,
+    then ω = ∞ (the cheapest: no wave part) to the shortest list — each list holds every
+    problem of its frequencies (a process builds each frequency's matrices once) and about the
+    same number of frequencies (their costs are about equal; the split is fixed, so a slower
+    core holds the solve up, as it would hold up its own last frequency). Empty lists are
+    dropped; within a frequency the problems keep their order."""
+    by_omega: dict[float, list[int]] = {}
+    for i, pb in enumerate(problems):
+        by_omega.setdefault(float(pb.omega), []).append(i)
+    chunks: list[list[int]] = [[] for _ in range(max(1, int(jobs)))]
+    finite = sorted(w for w in by_omega if math.isfinite(w))
+    for n, w in enumerate(finite):
+        chunks[n % len(chunks)].extend(by_omega[w])
+    for w in (w for w in by_omega if not math.isfinite(w)):
+        min(chunks, key=len).extend(by_omega[w])
     return [c for c in chunks if c]
 
 
 def _solve_chunk(solver, problems: list) -> list:
-    """Solve ``problems`` in this (worker) process, one after another (Capytaine's sequential
-    ``solve_all``; its warnings of the mesh resolution kept off the output as in
-    :func:`run_capytaine`)."""
+    """Solve ``problems`` in this (worker) process with Capytaine's sequential ``solve_all``
+    (its warnings of the mesh resolution kept off the output as in :func:`run_capytaine`);
+    the results in the order of ``problems`` (``solve_all`` returns them grouped, each holding
+    its problem object)."""
     logging.getLogger("capytaine").setLevel(logging.ERROR)
-    return solver.solve_all(problems, n_jobs=1, progress_bar=False)
+    results = solver.solve_all(problems, n_jobs=1, progress_bar=False)
+    at = {id(r.problem): r for r in results}
+    return [at[id(pb)] for pb in problems]
 
 
 def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
@@ -866,34 +873,25 @@ def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
     per frequency on the Ro-Ro, a fifth of its solve. One task per process merges once. Each
     frequency is solved as there (its own matrices, one LU decomposition for its radiation and
     diffraction problems, one thread): the same results bit for bit
-    (tests/test_bem_speed_accuracy.py)."""
+    (tests/test_bem_speed_accuracy.py). ``progress``: a bar over the processes' lists (it
+    moves when a process has solved all of its frequencies)."""
     import joblib
 
     chunks = frequency_chunks(problems, jobs)
     with joblib.parallel_config(backend="loky", inner_max_num_threads=n_threads):
         parts = joblib.Parallel(n_jobs=len(chunks), return_as="generator")(
-            joblib.delayed(_solve_chunk)(solver, chunk) for chunk in chunks)
+            joblib.delayed(_solve_chunk)(solver, [problems[i] for i in chunk])
+            for chunk in chunks)
         if progress:
             from rich.progress import track
 
             parts = track(parts, total=len(chunks),
                           description=f"Solving BEM problems with {len(chunks)} processes:")
-        solved = [r for part in parts for r in part]
-    # the results hold copies of the problems: matched by their parameters
-    index = {_problem_key(pb): i for i, pb in enumerate(problems)}
-    out: list = [None] * len(problems)
-    for r in solved:
-        out[index[_problem_key(r.problem)]] = r
-    if len(index) != len(problems) or any(r is None for r in out):
-        raise RuntimeError("BEM problems lost or repeated between the processes")
+        out: list = [None] * len(problems)
+        for chunk, part in zip(chunks, parts, strict=True):
+            for i, r in zip(chunk, part, strict=True):
+                out[i] = r
     return out
-
-
-def _problem_key(pb) -> tuple:
-    """(kind, ω, radiating DOF, wave direction) of a Capytaine problem."""
-    beta = getattr(pb, "wave_direction", None)
-    return (type(pb).__name__, float(pb.omega), getattr(pb, "radiating_dof", None),
-            None if beta is None else float(beta))
 
 
 def default_bem_jobs(n_groups: int | None = None) -> int:

@@ -156,11 +156,14 @@ def green_function(precision: str = "float64", jobs: int = 1):
     settings = tabulation_settings()
     inst = installed_dir()
     if inst is not None and tabulation_path(precision, settings, inst).is_file():
-        cache_dir = str(inst)
-    else:
-        cache_dir = cache_directory()  # at call time (Delhommeau's default is fixed at import)
-        if jobs > 1:
-            ensure_tabulation(precision, jobs, cache_dir, settings)
+        try:
+            return cpt.Delhommeau(floating_point_precision=precision,
+                                  tabulation_cache_dir=str(inst), **settings)
+        except Exception:  # a damaged installed file: the user cache's table instead
+            pass
+    cache_dir = cache_directory()  # at call time (Delhommeau's default is fixed at import)
+    if jobs > 1:
+        ensure_tabulation(precision, jobs, cache_dir, settings)
     return cpt.Delhommeau(floating_point_precision=precision, tabulation_cache_dir=cache_dir,
                           **settings)
 
@@ -186,7 +189,12 @@ def main(argv: list[str] | None = None) -> int:
     jobs = default_bem_jobs() if args.jobs is None else max(1, args.jobs)
     for precision in args.precision or ["float32"]:
         t0 = time.perf_counter()
-        done = ensure_tabulation(precision, jobs, target)
+        try:
+            done = ensure_tabulation(precision, jobs, target)
+        except OSError as exc:
+            print(f"shipstab: cannot write the Green-function tabulation into {target}: {exc}"
+                  " (--dir or SHIPSTAB_TABULATION_DIR choose another place)", file=sys.stderr)
+            return 2
         path = tabulation_path(precision, tabulation_settings(), target)
         what = (f"computed in {time.perf_counter() - t0:.1f} s ({jobs} processes)" if done
                 else "present")
