@@ -267,6 +267,42 @@ def test_loky_worker_killed_is_reported_and_resume_completes(work, case, referen
     assert_same_tables(reference, out)
 
 
+def test_a_pool_broken_before_its_futures_tell_is_a_lost_worker():
+    """A worker dies while a finished batch is being collected: loky then refuses the next
+    submission itself (``submit`` raises the pool's ``BrokenProcessPool``, the future of the
+    dead worker not yet failed). That too is the one-line lost-worker error, naming the
+    batches in flight and the one refused — not loky's own message (seen once in CI)."""
+    from concurrent.futures import Future
+
+    from joblib.externals.loky.process_executor import BrokenProcessPool
+
+    from shipstab_cli.sweep.backends import LokyExecutor, WorkerLostError
+
+    class Pool:  # the first two submissions run, the third finds the pool broken
+        def __init__(self):
+            self.n = 0
+
+        def submit(self, fn, spec, item):
+            self.n += 1
+            if self.n > 2:
+                raise BrokenProcessPool("A worker process managed by the executor was "
+                                        "unexpectedly terminated.\nDetailed tracebacks ...")
+            f = Future()
+            if item == 0:
+                f.set_result(fn(spec, item))
+            return f  # item 1: still running
+
+    ex = LokyExecutor(1)
+    ex.jobs, ex._pool = 1, Pool()
+    got = []
+    with pytest.raises(WorkerLostError) as info:
+        for r in ex.map_unordered(lambda spec, item: item * 10, None, range(5)):
+            got.append(r)
+    assert got == [0]
+    assert info.value.reason.startswith("A worker process managed by the executor")
+    assert "\n" not in info.value.reason and info.value.in_flight == [1, 2]
+
+
 def test_dask_worker_killed_costs_only_its_tasks(work, case, reference):
     pytest.importorskip("distributed")
     out = work / "lost-dask"

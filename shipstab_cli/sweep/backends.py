@@ -129,7 +129,12 @@ class LokyExecutor(Executor):
                 item = next(todo, _END)
                 if item is _END:
                     return
-                pending[self._pool.submit(fn, spec, item)] = item
+                try:
+                    pending[self._pool.submit(fn, spec, item)] = item
+                except BrokenProcessPool as exc:  # a worker died before its future told
+                    lost = [*pending.values(), item]
+                    pending.clear()
+                    raise WorkerLostError(_first_line(exc), lost) from None
 
         try:
             top_up()
