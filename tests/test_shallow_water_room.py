@@ -215,7 +215,7 @@ def _tank_moment(omega_nd, b=10.0, h=0.4, l=2.0, cell=0.5, phia_deg=0.5, periods
         t = n * dt
         y[3], y[9], dprev[9] = motion(t)
         seam.flood_advance(t, dt, y, 12, dprev, RHO, G, 1.0, 0.0, rot(y[3]), tab, 0.0, 1.0, 2,
-                           fl)
+                           0.0, fl)
         tm = t + 0.5 * dt
         y[3], y[9], acc = motion(tm)
         r = rot(y[3])

@@ -219,7 +219,8 @@ def _rhs(
     eta_g = _interp(tab, s0, 1.0 / ds, n_used, s_g, 0)
     if advance:
         flood_advance(t, par[P_DT], y, base, dprev, par[P_RHO], par[P_G],
-                      par[P_COSB], par[P_SINB], rot, tab, s0, 1.0 / ds, n_used, flood)
+                      par[P_COSB], par[P_SINB], rot, tab, s0, 1.0 / ds, n_used, tw[1][slot, 1],
+                      flood)
     # gravity (earth axes)
     fh[2] -= par[P_MASS] * par[P_G]
     flood_stage(t, y, dy, base, par[P_RHO], par[P_G], par[P_COSB], par[P_SINB], rot,

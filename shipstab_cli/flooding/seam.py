@@ -184,12 +184,13 @@ def flood_start(y, base, rot, rho, g, flood) -> None:
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def flood_advance(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used,
-                  flood) -> None:
+                  eta_max, flood) -> None:
     """At the first stage of a step t → t + dt: the sub-stepped models' advance over the step
     (:func:`~shipstab_cli.flooding.shallow_water_room.flood_advance_layers`; y the state at
-    t, dprev[6:12] the ship's acceleration of the previous step's last stage)."""
+    t, dprev[6:12] the ship's acceleration of the previous step's last stage; eta_max (m) the
+    highest elevation of the wave table's first n_used rows)."""
     swr.flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds,
-                             n_used, flood)
+                             n_used, eta_max, flood)
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")

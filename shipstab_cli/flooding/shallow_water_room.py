@@ -45,7 +45,7 @@ import math
 import numba as nb
 import numpy as np
 
-from ..waves.table import _interp
+from ..waves.table import _EPS_Z, _interp
 from .flow import panel_flow
 from .shallow_water import (
     cube_roots,
@@ -318,8 +318,8 @@ def _cell_add(k, dv, vjet, nx_, ny_, mu_a, sw_geo, sw_u, dmom) -> None:
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, flood, sw,
-              dmom) -> None:
+def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max, dts, flood,
+              sw, dmom) -> None:
     """The opening panels of shallow-water room r, over one of its sub-steps dts (s): each
     panel's Bernoulli flow (:func:`~shipstab_cli.flooding.flow.panel_flow`) with the level of
     the cell it meets, applied as volume (and jet momentum) to that cell, to a quasi-static
@@ -329,7 +329,13 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, fl
     panel's volume is capped to what moves its cell's level to the other side's level (1/n of
     it for n panels meeting one cell, half of it between two shallow-water cells): a single
     cell's small area makes the exchange stiff (a sub-step would otherwise overshoot the
-    equilibrium and set the level oscillating)."""
+    equilibrium and set the level oscillating).
+
+    A shell panel above its cell's water and above eta_max (m, the highest elevation of the
+    wave table's rows; the interpolated sea level cannot exceed it) carries nothing
+    (:func:`~shipstab_cli.flooding.flow.panel_flow` gives exactly 0) and is skipped without
+    the look-up, as in :func:`~shipstab_cli.flooding.flow.openings_flow`: most of a vehicle
+    deck's opening panels stand above the sea most of the time (the Ro-Ro's: 455 of 617)."""
     comp_mu, comp_vmax, pan_pos, pan_area, pan_cd, pan_a, pan_b, levels = (
         flood[4], flood[5], flood[6], flood[7], flood[8], flood[9], flood[10], flood[11])
     room_model, sw_flt, sw_geo, sw_u, pan_cell, pan_nrm = sw[0], sw[2], sw[4], sw[5], sw[9], \
@@ -347,6 +353,8 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, fl
         zp = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz + y[2]
         h_in = _cell_level(ka, y[2], rot, sw_geo, sw_u) if ka >= 0 else levels[a]
         if b < 0:
+            if zp >= h_in and zp >= eta_max + _EPS_Z:
+                continue  # above the sea (the table's highest η) and the cell: q = 0 exactly
             ex = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz + y[0]
             ey = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz + y[1]
             h_out = _interp(tab, s0, inv_ds, n_used, ex * cos_b + ey * sin_b, 0)
@@ -418,7 +426,7 @@ def _gravity_minus(g, phi, theta, ax, ay, az, g0) -> None:
 
 @nb.njit(cache=True, error_model="numpy")
 def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, s0, inv_ds,
-                         n_used, flood) -> None:
+                         n_used, eta_max, flood) -> None:
     """Advance every shallow-water room over the ship's step t → t + dt (module docstring):
     the layers in CFL sub-steps under the effective gravity of the ship's state y (at t) and
     accelerations dprev[6:12] (ν̇ of the previous step's last stage), the opening flows after
@@ -492,7 +500,8 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
                 head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot)
                 substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts,
                         work)
-            _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, dts, flood,
+            _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max, dts,
+                      flood,
                       sw, dmom)
             tau += dts
     for c in range(room_model.shape[0]):
