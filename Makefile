@@ -4,6 +4,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# The test suite runs in TEST_JOBS processes (pytest-xdist, one test file per process at a
+# time): 2 on the 2-core CI machine (6.3 -> 4.1 min with warm caches). TEST_JOBS=0 runs it
+# in this process, and then shows the measurements the tests print beside their checks.
+TEST_JOBS ?= 2
 
 .PHONY: setup test lint bench demo clean clean-cache
 
@@ -32,7 +36,7 @@ $(TAB): $(STAMP) $(wildcard $(VENV)/lib/python*/site-packages/capytaine-*.dist-i
 setup: $(STAMP) $(PYC) $(TAB)
 
 test: $(STAMP) $(PYC) $(TAB)
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n $(TEST_JOBS) --dist loadfile
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
