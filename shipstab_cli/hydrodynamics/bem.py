@@ -743,7 +743,8 @@ def run_capytaine(
         frequency, and the problems of one frequency reuse its matrices and their LU
         decomposition for the 6 radiation and the diffraction problems); ``None``:
         :func:`default_bem_jobs`. With n_jobs > 1 each process runs one thread, so the numbers
-        do not depend on the machine's thread count (and equal one process's bit for bit). The Green
+        do not depend on the machine's thread count (and equal one process's bit for bit); they
+        are started first (:func:`start_processes`), while this process builds the body. The Green
         function's tabulation, when Capytaine's cache lacks it, is computed in as many
         processes first (:mod:`.green_tabulation`; the same table); ``shipstab_solve_seconds``
         includes it.
@@ -763,14 +764,19 @@ def run_capytaine(
     ``shipstab_n_lid_panels``, ``shipstab_lid_z`` (m), ``shipstab_lid_area`` (m²) and
     ``shipstab_lid_scheme`` (:data:`LID_SCHEME`) describe the lid.
     """
+    omegas = np.asarray(omegas, dtype=np.float64)
+    if np.any(~np.isfinite(omegas)) or np.any(omegas <= 0.0):
+        raise ValueError("omegas must be finite and positive (ω = ∞ is added separately)")
+    rad_omegas = list(omegas) + ([np.inf] if infinite_frequency else [])
+    jobs = default_bem_jobs(len(rad_omegas)) if n_jobs is None else max(1, int(n_jobs))
+    # the processes start (and import Capytaine, ~3 s) while this one builds the body
+    warming = start_processes(jobs, 1 if n_threads is None else int(n_threads)) \
+        if jobs > 1 else None
     import capytaine as cpt
 
     # Capytaine warns of the mesh resolution at the highest frequencies on every run (expected:
     # panels are sized for the wave-frequency band); keep it off the output, also in workers.
     logging.getLogger("capytaine").setLevel(logging.ERROR)
-    omegas = np.asarray(omegas, dtype=np.float64)
-    if np.any(~np.isfinite(omegas)) or np.any(omegas <= 0.0):
-        raise ValueError("omegas must be finite and positive (ω = ∞ is added separately)")
     headings_rad = np.atleast_1d(np.asarray(headings_rad, dtype=np.float64))
     rc = np.asarray(rotation_centre, dtype=np.float64)
     mesh = _cpt_mesh(vertices, faces, name="shipstab_wetted_hull")
@@ -792,7 +798,6 @@ def run_capytaine(
                             name="hull")
     depth_c = np.inf if not math.isfinite(depth) else float(depth)
     problems = []
-    rad_omegas = list(omegas) + ([np.inf] if infinite_frequency else [])
     for w in rad_omegas:
         for dof in DOFS:
             problems.append(cpt.RadiationProblem(body=body, omega=float(w), radiating_dof=dof,
@@ -803,10 +808,10 @@ def run_capytaine(
                                                    wave_direction=float(beta), rho=rho, g=g,
                                                    water_depth=depth_c))
     t0 = time.perf_counter()
-    jobs = default_bem_jobs(len(rad_omegas)) if n_jobs is None else max(1, int(n_jobs))
     # the Green function's tabulation (once per machine) in ``jobs`` processes, not one
     solver = cpt.BEMSolver(green_function=green_function(precision, jobs))
     if jobs > 1:
+        list(warming)  # the processes are up
         results = solve_in_processes(solver, problems, jobs,
                                      1 if n_threads is None else int(n_threads), progress)
     else:
@@ -858,6 +863,23 @@ def _solve_chunk(solver, problems: list) -> list:
     results = solver.solve_all(problems, n_jobs=1, progress_bar=False)
     at = {id(r.problem): r for r in results}
     return [at[id(pb)] for pb in problems]
+
+
+def _import_capytaine() -> None:
+    import capytaine  # noqa: F401
+
+
+def start_processes(jobs: int, n_threads: int = 1):
+    """Start the ``jobs`` loky processes of :func:`solve_in_processes` (``n_threads`` threads
+    each) and import Capytaine in each, without waiting: returns the generator of those tasks
+    (iterate it to wait). The solve then finds them running (joblib's reusable executor, the
+    same settings): a Ro-Ro's first solve no longer waits ~3 s for them after building its
+    body."""
+    import joblib
+
+    with joblib.parallel_config(backend="loky", inner_max_num_threads=n_threads):
+        return joblib.Parallel(n_jobs=jobs, return_as="generator")(
+            joblib.delayed(_import_capytaine)() for _ in range(jobs))
 
 
 def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
