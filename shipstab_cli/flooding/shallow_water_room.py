@@ -342,6 +342,7 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max
         sw[10]
     pan_share = sw[15]
     n_c = comp_mu.shape[0]
+    sea_top = eta_max + _EPS_Z  # above it no interpolated sea level reaches
     for q_ in range(pan_area.shape[0]):
         ka, kb = pan_cell[q_, 0], pan_cell[q_, 1]
         if ka < 0 and kb < 0:
@@ -353,7 +354,7 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max
         zp = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz + y[2]
         h_in = _cell_level(ka, y[2], rot, sw_geo, sw_u) if ka >= 0 else levels[a]
         if b < 0:
-            if zp >= h_in and zp >= eta_max + _EPS_Z:
+            if zp >= h_in and zp >= sea_top:
                 continue  # above the sea (the table's highest η) and the cell: q = 0 exactly
             ex = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz + y[0]
             ey = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz + y[1]
@@ -501,8 +502,7 @@ def flood_advance_layers(t, dt, y, base, dprev, rho, g, cos_b, sin_b, rot, tab, 
                 substep(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, rr, manning, dts,
                         work)
             _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max, dts,
-                      flood,
-                      sw, dmom)
+                      flood, sw, dmom)
             tau += dts
     for c in range(room_model.shape[0]):
         r = room_model[c]

@@ -769,9 +769,10 @@ def run_capytaine(
         raise ValueError("omegas must be finite and positive (ω = ∞ is added separately)")
     rad_omegas = list(omegas) + ([np.inf] if infinite_frequency else [])
     jobs = default_bem_jobs(len(rad_omegas)) if n_jobs is None else max(1, int(n_jobs))
-    # the processes start (and import Capytaine, ~3 s) while this one builds the body
-    warming = start_processes(jobs, 1 if n_threads is None else int(n_threads)) \
-        if jobs > 1 else None
+    threads = 1 if n_threads is None else int(n_threads)  # per process, when jobs > 1
+    # the processes start (and import Capytaine, ~3 s) while this one builds the body; no
+    # more than the frequencies can occupy (:func:`frequency_chunks`)
+    warming = start_processes(min(jobs, len(rad_omegas)), threads) if jobs > 1 else None
     import capytaine as cpt
 
     # Capytaine warns of the mesh resolution at the highest frequencies on every run (expected:
@@ -812,8 +813,7 @@ def run_capytaine(
     solver = cpt.BEMSolver(green_function=green_function(precision, jobs))
     if jobs > 1:
         list(warming)  # the processes are up
-        results = solve_in_processes(solver, problems, jobs,
-                                     1 if n_threads is None else int(n_threads), progress)
+        results = solve_in_processes(solver, problems, jobs, threads, progress)
     else:
         kwargs = {} if n_threads is None else {"n_threads": n_threads}
         results = solver.solve_all(problems, progress_bar=progress, n_jobs=1, **kwargs)
@@ -877,9 +877,18 @@ def start_processes(jobs: int, n_threads: int = 1):
     body."""
     import joblib
 
-    with joblib.parallel_config(backend="loky", inner_max_num_threads=n_threads):
+    with _process_pool(n_threads):
         return joblib.Parallel(n_jobs=jobs, return_as="generator")(
             joblib.delayed(_import_capytaine)() for _ in range(jobs))
+
+
+def _process_pool(n_threads: int):
+    """joblib's configuration of the BEM processes: loky, ``n_threads`` threads each. One
+    place for :func:`start_processes` and :func:`solve_in_processes`: the solve reuses the
+    started processes only when the two agree."""
+    import joblib
+
+    return joblib.parallel_config(backend="loky", inner_max_num_threads=n_threads)
 
 
 def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
@@ -900,7 +909,7 @@ def solve_in_processes(solver, problems: list, jobs: int, n_threads: int = 1,
     import joblib
 
     chunks = frequency_chunks(problems, jobs)
-    with joblib.parallel_config(backend="loky", inner_max_num_threads=n_threads):
+    with _process_pool(n_threads):
         parts = joblib.Parallel(n_jobs=len(chunks), return_as="generator")(
             joblib.delayed(_solve_chunk)(solver, [problems[i] for i in chunk])
             for chunk in chunks)
