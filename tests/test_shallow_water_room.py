@@ -384,3 +384,52 @@ def test_simulate_writes_deck_snapshots_and_plot_draws_them(tmp_path):
     r = CliRunner().invoke(main, ["simulate", str(q), "--kg", "6", "--duration", "10",
                                   "--deck-snapshots", str(Path(tmp_path) / "x.parquet")])
     assert r.exit_code == 2 and "shallow-water" in r.output and "Traceback" not in r.output
+
+
+def test_opening_groups_above_the_sea_change_nothing(monkeypatch):
+    """The vehicle deck's exchange passes over a whole group of opening panels whose box
+    stands above the sea and above the water of the cells its room's sea panels meet
+    (:func:`seam.panel_groups`; each of its panels would carry exactly 0): the Ro-Ro's Res.14
+    opening (617 panels, 455 into the deck in rows of 8 of one height) in an Hs 3 m beam
+    sea, 150 s from its damaged equilibrium with the deck taking water, gives the same
+    series bit for bit as with the panels looked at one by one (measured: the deck's
+    exchange 3.4 → 1.1 % of a damaged Ro-Ro run's time, perf)."""
+    from shipstab_cli.dynamics.simulate import prepare, run_case
+
+    case = load_case(Path(__file__).resolve().parents[1] / "cases" / "roro_ntua.yaml")
+    case = case.model_copy(update={
+        "hydrodynamics": case.hydrodynamics.model_copy(update={"radiation": "none"})})
+    ship, _ = build_ship(case)
+    prep = prepare(case, ship, 6.5)
+    fl = prep.flooding
+    deck = fl.names.index("vehicle_deck")
+    pan_cell = np.where(fl.into == deck, 0, -1)[:, None] * np.ones(2, np.int64)
+    room_model = -np.ones(len(fl.names), np.int64)
+    room_model[deck] = 0
+    groups, boxes, _, _ = seam.panel_groups(fl.panels, fl.into, fl.other, pan_cell,
+                                            room_model, 1)
+    sea = (groups[:, 2] == 0) & (groups[:, 3] == 1)
+    assert np.sum(groups[sea, 1] - groups[sea, 0]) == 455 and sea.sum() >= 455 / 8
+    assert np.all(boxes[sea, 5] == 0.0)  # each group one row of the opening
+
+    def series():
+        res, row = run_case(case, ship, 6.5, hs=3.0, tp=4.0 * 3.0 ** 0.5, index=1,
+                            prepared=prep, duration=150.0)
+        return res.series, row
+
+    grouped, row = series()
+    assert grouped["water_vehicle_deck_t"][-1] > 10.0  # the deck took water
+
+    original = seam.panel_groups
+
+    def one_by_one(*args):
+        g, _, c0, c1 = original(*args)
+        rows = [(q, q + 1, g[i, 2], 0) for i in range(g.shape[0]) for q in range(g[i, 0],
+                                                                                g[i, 1])]
+        return np.array(rows, np.int64).reshape(-1, 4), np.zeros((len(rows), 6)), c0, c1
+
+    monkeypatch.setattr(seam, "panel_groups", one_by_one)
+    plain, row2 = series()
+    assert row2["outcome"] == row["outcome"]
+    for k in grouped:
+        assert np.array_equal(np.asarray(grouped[k]), np.asarray(plain[k]), equal_nan=True), k

@@ -111,18 +111,21 @@ def make_flood(comp_verts, comp_faces, comp_vstart, comp_fstart, comp_mu, comp_v
             f(pan_cd, dtype=np.float64), f(pan_a, dtype=np.int64), f(pan_b, dtype=np.int64),
             np.array(levels0, dtype=np.float64), np.empty((nv, 3)), np.empty((4, 3)),
             np.empty(7), np.empty(7), np.zeros((nc, 3)), np.zeros((nc, 9)),
-            _make_layers(nc, pan_area.shape[0], comp_mu, layers, pan_cell, pan_nrm))
+            _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm))
 
 
-def _make_layers(nc, n_p, comp_mu, layers, pan_cell, pan_nrm) -> tuple:
+def _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm) -> tuple:
     """The shallow-water part of the floodwater tuple (:mod:`.shallow_water_room`):
     (room_model (n_c,), ints (n_sw, 4) [nx, ny, k0, n], floats (n_sw, 4) [dx, dy, manning, μ],
     act (N,), geo (3, N) [x, y, floor z], state (3, N) [h, hu, hv], sums (n_sw, 2, N_SUM),
     relative-flow rates (n_sw, 6), scratch (17, n_max), pan_cell (n_p, 2), pan_nrm (n_p, 3),
     time (3,) [t_n, dt, θ], scratch (n_sw, 8), (3, 3), (3,), pan_share (n_p, 2),
-    velocities (n_sw, 6) [d/dt Σ m r at the next step's start, at this step's start])."""
+    velocities (n_sw, 6) [d/dt Σ m r at the next step's start, at this step's start],
+    then the panel groups of :func:`panel_groups` (groups (n_g, 4), boxes (n_g, 6), the
+    rooms' sea cells' offsets (n_sw + 1,) and cells)."""
     from .shallow_water import make_work
 
+    n_p = int(np.asarray(pan_a).shape[0])
     room_model = -np.ones(nc, dtype=np.int64)
     ints, flts, acts, geos = [], [], [], []
     k0 = 0
@@ -147,7 +150,57 @@ def _make_layers(nc, n_p, comp_mu, layers, pan_cell, pan_nrm) -> tuple:
             np.zeros((3, act.shape[0])), np.zeros((n_sw, 2, swr.N_SUM)), np.zeros((n_sw, 6)),
             make_work(n_max), np.ascontiguousarray(pan_cell, dtype=np.int64),
             np.ascontiguousarray(pan_nrm, dtype=np.float64), np.zeros(3), np.zeros((n_sw, 8)),
-            np.zeros((3, 3)), np.zeros(3), _panel_share(pan_cell), np.zeros((n_sw, 6)))
+            np.zeros((3, 3)), np.zeros(3), _panel_share(pan_cell), np.zeros((n_sw, 6)),
+            *panel_groups(pan_pos, pan_a, pan_b, pan_cell, room_model, n_sw))
+
+
+#: Most panels in one group of :func:`panel_groups` (the Ro-Ro's opening rows hold 8).
+GROUP_PANELS = 8
+
+
+def panel_groups(pan_pos, pan_a, pan_b, pan_cell, room_model, n_sw) -> tuple:
+    """The opening panels in groups for the shallow-water rooms' exchange
+    (:func:`~.shallow_water_room._exchange`), so that a group standing above the sea and above
+    its room's water is passed over with one test instead of one per panel.
+
+    pan_pos (n_p, 3) body axes from G (m); pan_a, pan_b (n_p,) the sides' compartments (b −1:
+    the sea); pan_cell (n_p, 2) the cells the sides meet (−1 none); room_model (n_c,) each
+    compartment's shallow-water room (−1 none).
+
+    Returns (groups (n_g, 4) int64 [first panel, end, room r, sea], boxes (n_g, 6) float64
+    [centre (3), half extents (3)] of the group's panel positions, cell_start (n_sw + 1,) and
+    cells (n,) int64: the cells that room r's sea panels meet are cells[cell_start[r]:
+    cell_start[r + 1]]). Groups are runs of consecutive panels (the panels keep their order)
+    of one kind — sea = 1: the sea on side b and a cell of room r on side a; sea = 0: any other
+    panel of room r's exchange; r = −1: panels no shallow-water room exchanges (no cell on
+    either side) — of at most :data:`GROUP_PANELS` panels, cut where the panels' height
+    changes (an opening's rows), so that the boxes stay tight."""
+    pan_pos = np.asarray(pan_pos, dtype=np.float64).reshape(-1, 3)
+    n_p = pan_pos.shape[0]
+    pan_cell = np.asarray(pan_cell, dtype=np.int64).reshape(n_p, 2)
+    room, sea = np.full(n_p, -1, dtype=np.int64), np.zeros(n_p, dtype=np.int64)
+    for q in range(n_p):
+        ka, kb = pan_cell[q]
+        if ka < 0 and kb < 0:
+            continue
+        room[q] = room_model[pan_a[q]] if ka >= 0 else room_model[pan_b[q]]
+        sea[q] = int(pan_b[q] < 0 and ka >= 0)
+    groups, boxes = [], []
+    q = 0
+    while q < n_p:
+        e = q + 1
+        while (e < n_p and e - q < GROUP_PANELS and room[e] == room[q] and sea[e] == sea[q]
+               and pan_pos[e, 2] == pan_pos[q, 2]):
+            e += 1
+        lo, hi = pan_pos[q:e].min(axis=0), pan_pos[q:e].max(axis=0)
+        groups.append((q, e, room[q], sea[q]))
+        boxes.append(np.concatenate([0.5 * (lo + hi), 0.5 * (hi - lo)]))
+        q = e
+    cells = [np.unique(pan_cell[(room == r) & (sea == 1), 0]) for r in range(n_sw)]
+    cell_start = np.cumsum([0] + [c.size for c in cells]).astype(np.int64)
+    return (np.array(groups, dtype=np.int64).reshape(-1, 4),
+            np.array(boxes, dtype=np.float64).reshape(-1, 6), cell_start,
+            np.concatenate(cells).astype(np.int64) if cells else np.zeros(0, np.int64))
 
 
 def _panel_share(pan_cell: np.ndarray) -> np.ndarray:

@@ -335,84 +335,110 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max
     wave table's rows; the interpolated sea level cannot exceed it) carries nothing
     (:func:`~shipstab_cli.flooding.flow.panel_flow` gives exactly 0) and is skipped without
     the look-up, as in :func:`~shipstab_cli.flooding.flow.openings_flow`: most of a vehicle
-    deck's opening panels stand above the sea most of the time (the Ro-Ro's: 455 of 617)."""
+    deck's opening panels stand above the sea most of the time (the Ro-Ro's: 455 of 617).
+    The panels go in the groups of :func:`~shipstab_cli.flooding.seam.panel_groups`: a group
+    of sea panels whose lowest possible height (its box's, less 1e-9 m for the rounding of
+    each panel's) is at or above eta_max + ε and above the water of every cell that room r's
+    sea panels meet is passed over whole — each of its panels would have been skipped — and
+    the groups of other rooms too; the rest panel by panel, in their order (the same results
+    bit for bit)."""
     comp_mu, comp_vmax, pan_pos, pan_area, pan_cd, pan_a, pan_b, levels = (
         flood[4], flood[5], flood[6], flood[7], flood[8], flood[9], flood[10], flood[11])
     room_model, sw_flt, sw_geo, sw_u, pan_cell, pan_nrm = sw[0], sw[2], sw[4], sw[5], sw[9], \
         sw[10]
     pan_share = sw[15]
+    groups, boxes, cell_start, cells = sw[17], sw[18], sw[19], sw[20]
     n_c = comp_mu.shape[0]
     sea_top = eta_max + _EPS_Z  # above it no interpolated sea level reaches
-    for q_ in range(pan_area.shape[0]):
-        ka, kb = pan_cell[q_, 0], pan_cell[q_, 1]
-        if ka < 0 and kb < 0:
-            continue
-        a, b = pan_a[q_], pan_b[q_]
-        if (room_model[a] if ka >= 0 else room_model[b]) != r:
-            continue
-        bx, by, bz = pan_pos[q_, 0], pan_pos[q_, 1], pan_pos[q_, 2]
-        zp = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz + y[2]
-        h_in = _cell_level(ka, y[2], rot, sw_geo, sw_u) if ka >= 0 else levels[a]
-        if b < 0:
-            if zp >= h_in and zp >= sea_top:
-                continue  # above the sea (the table's highest η) and the cell: q = 0 exactly
-            ex = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz + y[0]
-            ey = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz + y[1]
-            h_out = _interp(tab, s0, inv_ds, n_used, ex * cos_b + ey * sin_b, 0)
-        elif kb >= 0:
-            h_out = _cell_level(kb, y[2], rot, sw_geo, sw_u)
-        else:
-            h_out = levels[b]
-        q = panel_flow(pan_cd[q_], pan_area[q_], zp, h_out, h_in, g)
-        if q == 0.0:
-            continue
-        dv = q * dts  # into a (> 0) or out of a
-        # what the giving side holds, what the receiving side can take
-        if dv > 0.0:
-            if b >= 0:
-                avail = sw_u[0, kb] * _mu_a(sw_flt, room_model[b]) if kb >= 0 \
-                    else max(y[base + b], 0.0)
-                dv = min(dv, avail)
-            if ka < 0:
-                dv = min(dv, max(comp_mu[a] * comp_vmax[a] - y[base + a], 0.0))
-        else:
-            avail = sw_u[0, ka] * _mu_a(sw_flt, room_model[a]) if ka >= 0 \
-                else max(y[base + a], 0.0)
-            dv = max(dv, -avail)
-            if b >= 0 and kb < 0:
-                dv = max(dv, -max(comp_mu[b] * comp_vmax[b] - y[base + b], 0.0))
-        # explicit exchange without overshoot: a cell's level may not cross the other side's
-        # within a sub-step (the panels into one cell share that bound)
-        dh = abs(max(h_out, zp) - max(h_in, zp))
-        cz = max(rot[2, 2], 1e-3)
-        half = 0.5 if (ka >= 0 and kb >= 0) else 1.0
-        if ka >= 0:
-            ra = room_model[a]
-            cap = half * dh * _mu_a(sw_flt, ra) / (cz * pan_share[q_, 0])
-            dv = min(max(dv, -cap), cap)
-        if kb >= 0:
-            rb = room_model[b]
-            cap = half * dh * _mu_a(sw_flt, rb) / (cz * pan_share[q_, 1])
-            dv = min(max(dv, -cap), cap)
-        if dv == 0.0:
-            continue
-        vjet = math.sqrt(2.0 * g * abs(max(h_out, zp) - max(h_in, zp)))
-        nxa, nya = pan_nrm[q_, 0], pan_nrm[q_, 1]
-        if ka >= 0:
-            ra = room_model[a]
-            mu_a = _mu_a(sw_flt, ra)
-            _cell_add(ka, dv, vjet, nxa, nya, mu_a, sw_geo, sw_u, dmom[ra])
-        else:
-            y[base + a] += dv
-        if b >= 0:
+    r2x, r2y, r2z = rot[2, 0], rot[2, 1], rot[2, 2]
+    ax_, ay_, az_ = abs(r2x), abs(r2y), abs(r2z)
+    bound = 0.0
+    stale = True  # the bound is recomputed after any exchange changed a cell's water
+    for gi in range(groups.shape[0]):
+        if groups[gi, 2] != r:
+            continue  # another room's panels, or none's
+        if groups[gi, 3] != 0:
+            if stale:
+                bound = sea_top
+                for i in range(cell_start[r], cell_start[r + 1]):
+                    bound = max(bound, _cell_level(cells[i], y[2], rot, sw_geo, sw_u))
+                stale = False
+            z_lo = (r2x * boxes[gi, 0] + r2y * boxes[gi, 1] + r2z * boxes[gi, 2] + y[2]
+                    - (ax_ * boxes[gi, 3] + ay_ * boxes[gi, 4] + az_ * boxes[gi, 5]) - 1e-9)
+            if z_lo >= bound:
+                continue
+        for q_ in range(groups[gi, 0], groups[gi, 1]):
+            ka, kb = pan_cell[q_, 0], pan_cell[q_, 1]
+            if ka < 0 and kb < 0:
+                continue
+            a, b = pan_a[q_], pan_b[q_]
+            if (room_model[a] if ka >= 0 else room_model[b]) != r:
+                continue
+            bx, by, bz = pan_pos[q_, 0], pan_pos[q_, 1], pan_pos[q_, 2]
+            zp = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz + y[2]
+            h_in = _cell_level(ka, y[2], rot, sw_geo, sw_u) if ka >= 0 else levels[a]
+            if b < 0:
+                if zp >= h_in and zp >= sea_top:
+                    continue  # above the sea (the table's highest η) and the cell: q = 0 exactly
+                ex = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz + y[0]
+                ey = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz + y[1]
+                h_out = _interp(tab, s0, inv_ds, n_used, ex * cos_b + ey * sin_b, 0)
+            elif kb >= 0:
+                h_out = _cell_level(kb, y[2], rot, sw_geo, sw_u)
+            else:
+                h_out = levels[b]
+            q = panel_flow(pan_cd[q_], pan_area[q_], zp, h_out, h_in, g)
+            if q == 0.0:
+                continue
+            dv = q * dts  # into a (> 0) or out of a
+            # what the giving side holds, what the receiving side can take
+            if dv > 0.0:
+                if b >= 0:
+                    avail = sw_u[0, kb] * _mu_a(sw_flt, room_model[b]) if kb >= 0 \
+                        else max(y[base + b], 0.0)
+                    dv = min(dv, avail)
+                if ka < 0:
+                    dv = min(dv, max(comp_mu[a] * comp_vmax[a] - y[base + a], 0.0))
+            else:
+                avail = sw_u[0, ka] * _mu_a(sw_flt, room_model[a]) if ka >= 0 \
+                    else max(y[base + a], 0.0)
+                dv = max(dv, -avail)
+                if b >= 0 and kb < 0:
+                    dv = max(dv, -max(comp_mu[b] * comp_vmax[b] - y[base + b], 0.0))
+            # explicit exchange without overshoot: a cell's level may not cross the other side's
+            # within a sub-step (the panels into one cell share that bound)
+            dh = abs(max(h_out, zp) - max(h_in, zp))
+            cz = max(rot[2, 2], 1e-3)
+            half = 0.5 if (ka >= 0 and kb >= 0) else 1.0
+            if ka >= 0:
+                ra = room_model[a]
+                cap = half * dh * _mu_a(sw_flt, ra) / (cz * pan_share[q_, 0])
+                dv = min(max(dv, -cap), cap)
             if kb >= 0:
                 rb = room_model[b]
-                mu_a = _mu_a(sw_flt, rb)
-                _cell_add(kb, -dv, vjet, -nxa, -nya, mu_a, sw_geo, sw_u, dmom[rb])
+                cap = half * dh * _mu_a(sw_flt, rb) / (cz * pan_share[q_, 1])
+                dv = min(max(dv, -cap), cap)
+            if dv == 0.0:
+                continue
+            vjet = math.sqrt(2.0 * g * abs(max(h_out, zp) - max(h_in, zp)))
+            nxa, nya = pan_nrm[q_, 0], pan_nrm[q_, 1]
+            if ka >= 0:
+                ra = room_model[a]
+                mu_a = _mu_a(sw_flt, ra)
+                _cell_add(ka, dv, vjet, nxa, nya, mu_a, sw_geo, sw_u, dmom[ra])
+                stale = True  # the cell's water changed
             else:
-                y[base + b] -= dv
-        else:
-            y[base + n_c] += dv
+                y[base + a] += dv
+            if b >= 0:
+                if kb >= 0:
+                    rb = room_model[b]
+                    mu_a = _mu_a(sw_flt, rb)
+                    _cell_add(kb, -dv, vjet, -nxa, -nya, mu_a, sw_geo, sw_u, dmom[rb])
+                    stale = True  # the cell's water changed
+                else:
+                    y[base + b] -= dv
+            else:
+                y[base + n_c] += dv
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
