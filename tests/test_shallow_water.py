@@ -9,6 +9,7 @@ unless stated.
 from __future__ import annotations
 
 import math
+import platform
 
 import numpy as np
 import pytest
@@ -188,3 +189,35 @@ def test_sloshing_frequency_in_a_rectangular_pool(depth):
     err1, decay1 = _slosh(depth, cell=1.0)
     assert abs(err1) <= 0.02
     assert 0.0 < decay < decay1 < 1.0
+
+
+@pytest.mark.skipif(platform.libc_ver()[0] != "glibc",
+                    reason="written after glibc's cbrt; another C library may round otherwise")
+def test_cube_roots_are_the_c_librarys_bit_for_bit():
+    """The friction's h^{1/3} (:func:`SW.cube_roots`, the cube root written out) equals the C
+    library's ``cbrt`` — what ``np.cbrt`` compiles to in a numba kernel, and what the kernel
+    called before (NumPy's own ``np.cbrt`` differs from it in the last bit of ~half its
+    values here) — bit for bit over 4·10⁶ depths: uniform in [0, 3] m and log-uniform over
+    every exponent down to the subnormals, the powers of two and their neighbours; zero
+    (and dry cells) give 0."""
+    import numba as nb
+
+    @nb.njit(error_model="numpy")
+    def libm(act, h, out):
+        for k in range(act.shape[0]):
+            out[k] = np.cbrt(h[k]) if act[k] != 0 and h[k] > 0.0 else 0.0
+
+    rng = np.random.default_rng(7)
+    tiny = np.finfo(float).tiny
+    edge = np.array([5e-324, 1e-310, tiny, np.nextafter(tiny, 0.0), 1e308, 0.0])
+    p2 = np.ldexp(1.0, np.arange(-1074, 1024))
+    h = np.concatenate([rng.uniform(0.0, 3.0, 2_000_000),
+                        np.exp(rng.uniform(-744.0, 709.0, 2_000_000)), edge, p2,
+                        np.nextafter(p2, 0.0), np.nextafter(p2, np.inf)])
+    act = np.ones(h.size, np.int8)
+    act[::11] = 0
+    out, want = np.empty_like(h), np.empty_like(h)
+    SW.cube_roots(act, h, out)
+    libm(act, h, want)
+    assert np.count_nonzero(want) > 3_000_000
+    assert np.array_equal(out.view(np.int64), want.view(np.int64))

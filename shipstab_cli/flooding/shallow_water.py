@@ -49,6 +49,8 @@ import math
 
 import numba as nb
 import numpy as np
+from numba import types
+from numba.extending import intrinsic
 
 CFL = 0.45
 """Courant number of the sub-steps: Δt Σ_dir (|u| + c)/Δ ≤ CFL (positivity needs ≤ 1/2)."""
@@ -395,9 +397,66 @@ def is_dry(act, h, hu, hv) -> bool:
 
 @nb.njit(cache=True, error_model="numpy")
 def cube_roots(act, h, out) -> None:
-    """out ← h^{1/3} of every water cell (for :func:`_friction`)."""
+    """out ← h^{1/3} of every water cell (for :func:`_friction`), by :func:`_cbrt`: the C
+    library's ``cbrt`` (what ``np.cbrt`` compiles to here) bit for bit, in a loop that
+    vectorises."""
     for k in range(act.shape[0]):
-        out[k] = np.cbrt(h[k]) if act[k] != 0 and h[k] > 0.0 else 0.0
+        out[k] = _cbrt(h[k]) if act[k] != 0 and h[k] > 0.0 else 0.0
+
+
+@intrinsic
+def _as_int(typingctx, x):
+    """The bits of a float64 as an int64."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], context.get_value_type(types.int64))
+    return types.int64(types.float64), codegen
+
+
+@intrinsic
+def _as_float(typingctx, x):
+    """The float64 of an int64's bits."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], context.get_value_type(types.float64))
+    return types.float64(types.int64), codegen
+
+
+_CBRT2 = 1.2599210498948731648
+_SQR_CBRT2 = 1.5874010519681994748
+_F_M2, _F_M1, _F_P1, _F_P2 = 1.0 / _SQR_CBRT2, 1.0 / _CBRT2, _CBRT2, _SQR_CBRT2
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def _cbrt(x: float) -> float:
+    """x^{1/3} for a finite x > 0: the C library's cube root (glibc's generic ``__cbrt``,
+    which ``np.cbrt`` calls in a numba kernel; NumPy's own ufunc is another implementation)
+    written out with the same operations in the same order, so the same value bit for bit
+    (checked over 4·10⁷ values spanning every exponent, subnormals included, and in
+    ``tests/test_shallow_water.py``), but without its calls to ``frexp`` and ``ldexp``
+    (~20 ns a cell of the Ro-Ro's deck, 3 % of a damaged run) and branch-free.
+
+    x = x_m 2^e with x_m in [0.5, 1) (the exponent and mantissa bits); u a degree-6
+    polynomial guess of x_m^{1/3}, one Halley step y = u (u³ + 2 x_m)/(2 u³ + x_m), times
+    2^{r/3} for r = e mod 3 (C's remainder, signed), then scaled by 2^{e/3} (C's truncated
+    quotient; an exact power of two: the result is normal)."""
+    sub = x < 2.2250738585072014e-308  # subnormal: scaled by 2^54 first, as frexp does
+    xs = x * 18014398509481984.0 if sub else x
+    b = _as_int(xs)
+    e = ((b >> 52) & 0x7FF) - 1022 - (54 if sub else 0)
+    xm = _as_float((b & -0x7FF0000000000001) | (1022 << 52))  # the sign and mantissa bits
+    u = (0.354895765043919860 + ((1.50819193781584896 + ((-2.11499494167371287 + (
+        (2.44693122563534430 + ((-1.83469277483613086 + (
+            0.784932344976639262 - 0.145263899385486377 * xm) * xm) * xm)) * xm)) * xm))
+        * xm))
+    t2 = u * u * u
+    q = e // 3
+    r = e - 3 * q  # floor division's remainder, 0..2; C's is negative for e < 0
+    neg = (e < 0) & (r != 0)
+    q = q + 1 if neg else q
+    r = r - 3 if neg else r
+    f = _F_M2 if r == -2 else (_F_M1 if r == -1 else (1.0 if r == 0 else (
+        _F_P1 if r == 1 else _F_P2)))
+    y = u * (t2 + 2.0 * xm) / (2.0 * t2 + xm) * f
+    return y * _as_float((q + 1023) << 52)
 
 
 @nb.njit(cache=True, error_model="numpy")
