@@ -437,7 +437,9 @@ def _cbrt(x: float) -> float:
     x = x_m 2^e with x_m in [0.5, 1) (the exponent and mantissa bits); u a degree-6
     polynomial guess of x_m^{1/3}, one Halley step y = u (u³ + 2 x_m)/(2 u³ + x_m), times
     2^{r/3} for r = e mod 3 (C's remainder, signed), then scaled by 2^{e/3} (C's truncated
-    quotient; an exact power of two: the result is normal)."""
+    quotient; an exact power of two: the result is normal). The polynomial's coefficients
+    are those of glibc's ``sysdeps/ieee754/dbl-64/s_cbrt.c`` (LGPL-2.1), which the same
+    values need."""
     sub = x < 2.2250738585072014e-308  # subnormal: scaled by 2^54 first, as frexp does
     xs = x * 18014398509481984.0 if sub else x
     b = _as_int(xs)
