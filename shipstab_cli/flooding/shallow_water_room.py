@@ -367,13 +367,10 @@ def _exchange(r, y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max
                     - (ax_ * boxes[gi, 3] + ay_ * boxes[gi, 4] + az_ * boxes[gi, 5]) - 1e-9)
             if z_lo >= bound:
                 continue
+        # every panel of the group is room r's (panel_groups): no per-panel room test
         for q_ in range(groups[gi, 0], groups[gi, 1]):
             ka, kb = pan_cell[q_, 0], pan_cell[q_, 1]
-            if ka < 0 and kb < 0:
-                continue
             a, b = pan_a[q_], pan_b[q_]
-            if (room_model[a] if ka >= 0 else room_model[b]) != r:
-                continue
             bx, by, bz = pan_pos[q_, 0], pan_pos[q_, 1], pan_pos[q_, 2]
             zp = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz + y[2]
             h_in = _cell_level(ka, y[2], rot, sw_geo, sw_u) if ka >= 0 else levels[a]
