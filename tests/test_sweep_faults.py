@@ -4,7 +4,10 @@ killed mid-sweep (loky: reported, --resume completes; dask: retried, same tables
 (a real tmpfs when this runs as root, else skipped) and an injected OSError at every write
 site. After every fault the resumed sweep must give the tables of an undisturbed one.
 
-Cases: a 40 x 10 x 5 m box barge (T 2.5 m), no radiation, 60 s runs of ~0.05-0.1 s each.
+Cases: a 40 x 10 x 5 m box barge (T 2.5 m), no radiation, 60 s runs of a few hundredths of a
+second each; the sweeps started in their own process are paced (``sweep_kill.paced_env``: each
+run lasts at least ``BATCH_S``), so that a signal sent after the first part files finds them
+still running.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import psutil
 import pyarrow.parquet as pq
 import pytest
 from click.testing import CliRunner
+from sweep_kill import paced_env
 
 from shipstab_cli.cli import main
 
@@ -69,13 +73,18 @@ def assert_same_tables(a: Path, b: Path) -> None:
         pd.testing.assert_frame_equal(fa[t], fb[t], check_exact=True)
 
 
+# Every batch (one run) of a sweep these tests start lasts at least this long (s): after its
+# first part files it still has seconds to go when the signal or the kill comes.
+BATCH_S = 0.4
+
+
 def start(case: Path, out: Path, *extra: str) -> subprocess.Popen:
     cmd = [sys.executable, "-m", "shipstab_cli.cli", "sweep", str(case), "-o", str(out),
            "--batch-size", "1", "--quiet", *extra]
     # a job started in the background of a non-interactive shell (a CI runner may be one)
     # inherits SIGINT ignored, and Python then keeps it ignored: the child gets the default
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_default_signals)
+                            preexec_fn=_default_signals, env=paced_env(BATCH_S))
 
 
 def _default_signals() -> None:
@@ -132,26 +141,10 @@ def reference(work, case) -> Path:
     return reference_sweep(case, work / "reference", 1)
 
 
-@pytest.fixture(scope="module")
-def long_case(work) -> Path:
-    """The same grid with 600 s runs (~2 s of work at -j 2 on 2 cores): the signal tests
-    need the sweep still running after its first parts (the 60 s one is done in ~0.3 s of
-    runs, so a signal could land after its end)."""
-    folder = work / "long"
-    folder.mkdir()
-    return write_case(folder, duration=600)
-
-
-@pytest.fixture(scope="module")
-def long_reference(work, long_case) -> Path:
-    return reference_sweep(long_case, work / "long-reference", 2)
-
-
 # -- one sweep per directory --------------------------------------------------------------------
 
 
-def test_second_sweep_refused_readers_wait_sigterm_resumes(work, long_case, long_reference):
-    case, reference = long_case, long_reference
+def test_second_sweep_refused_readers_wait_sigterm_resumes(work, case, reference):
     out = work / "busy"
     proc = start(case, out, "-j", "1")
     try:
@@ -185,8 +178,7 @@ def test_second_sweep_refused_readers_wait_sigterm_resumes(work, long_case, long
     assert_same_tables(reference, out)
 
 
-def test_ctrl_c_stops_the_workers_and_resume_completes(work, long_case, long_reference):
-    case, reference = long_case, long_reference
+def test_ctrl_c_stops_the_workers_and_resume_completes(work, case, reference):
     out = work / "ctrlc"
     proc = start(case, out, "-j", "2")
     try:
