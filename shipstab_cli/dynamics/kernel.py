@@ -156,6 +156,22 @@ def _nu_from_qdot(y: np.ndarray, qdot: np.ndarray, rot: np.ndarray) -> None:
     y[11] = -thd * sf + psid * cf * ct
 
 
+@nb.njit(cache=True, error_model="numpy")
+def _has_diffraction(diff_re: np.ndarray, diff_im: np.ndarray) -> bool:
+    """Whether any of the diffraction force amplitudes diff_re, diff_im (n_c, 6) is nonzero.
+
+    A function of its own so that the flag reaches :func:`_rhs` typed as a plain bool: set
+    in the kernel as a constant and changed in a loop, numba's type inference first sees it
+    as the literal False and compiled every :func:`_rhs` specialisation for that type too,
+    before the unified bool (half of the kernel's compile time, never run).
+    """
+    for c in range(diff_re.shape[0]):
+        for d in range(6):
+            if diff_re[c, d] != 0.0 or diff_im[c, d] != 0.0:
+                return True
+    return False
+
+
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def _stage_state(y, ytmp, qv, vs, a, kz, c, cq, move, rot) -> None:
     """The state of a Nyström stage into ytmp from the step's start y (module docstring):
@@ -219,11 +235,7 @@ def simulate(
     amp = depth_amp_t.astype(np.float32)  # the table product's operand (module docstring)
     rotation_matrix(y[3], y[4], y[5], rtmp)
     flood_start(y, base, rtmp, par[P_RHO], par[P_G], flood)
-    has_diff = False
-    for c in range(diff_re.shape[0]):
-        for d in range(6):
-            if diff_re[c, d] != 0.0 or diff_im[c, d] != 0.0:
-                has_diff = True
+    has_diff = _has_diffraction(diff_re, diff_im)
     for step in range(n_steps + 1):
         t = step * dt
         # stage times as exact multiples of dt/2: equal times share one cached wave table
