@@ -236,6 +236,10 @@ def simulate(
     rotation_matrix(y[3], y[4], y[5], rtmp)
     flood_start(y, base, rtmp, par[P_RHO], par[P_G], flood)
     has_diff = _has_diffraction(diff_re, diff_im)
+    # _rhs's stage flags (reuse, advance) as plain bools, bool(·) (written as literals, numba
+    # compiles _rhs once per combination of them: three specialisations, 35 s more to compile
+    # in every fresh process, and measured no faster)
+    no, yes = bool(False), bool(True)  # noqa: UP018  (the call makes them non-literal)
     for step in range(n_steps + 1):
         t = step * dt
         # stage times as exact multiples of dt/2: equal times share one cached wave table
@@ -256,8 +260,8 @@ def simulate(
         if y[2] < -0.5 * par[P_ZLIM]:  # G a hull height below the surface: the ship sank
             outcome = SINK
         eta = _rhs(t, y, k1, par, verts_b, m0, inertia, omega, k, phase, amp, z_levels,
-                   diff_re, diff_im, mem, flood, work, has_diff, a1, False,
-                   True, k4)
+                   diff_re, diff_im, mem, flood, work, has_diff, a1, no,
+                   yes, k4)
         roll = y[3]
         if abs(roll) > max_roll:
             max_roll = abs(roll)
@@ -292,16 +296,16 @@ def simulate(
             qv[i] = k1[i]
         _stage_state(y, ytmp, qv, vs, a1, k1, hh, h2, True, rtmp)
         _rhs(t_half, ytmp, k2, par, verts_b, m0, inertia, omega, k, phase, amp,
-             z_levels, diff_re, diff_im, mem, flood, work, has_diff, a2, False,
-             False, k4)
+             z_levels, diff_re, diff_im, mem, flood, work, has_diff, a2, no,
+             no, k4)
         _stage_state(y, ytmp, qv, vs, a2, k2, hh, 0.0, False, rtmp)
         _rhs(t_half, ytmp, k3, par, verts_b, m0, inertia, omega, k, phase, amp,
-             z_levels, diff_re, diff_im, mem, flood, work, has_diff, a3, True,
-             False, k4)
+             z_levels, diff_re, diff_im, mem, flood, work, has_diff, a3, yes,
+             no, k4)
         _stage_state(y, ytmp, qv, vs, a3, k3, dt, 0.5 * dt * dt, True, rtmp)
         _rhs(t_next, ytmp, k4, par, verts_b, m0, inertia, omega, k, phase, amp,
-             z_levels, diff_re, diff_im, mem, flood, work, has_diff, a4, False,
-             False, k4)
+             z_levels, diff_re, diff_im, mem, flood, work, has_diff, a4, no,
+             no, k4)
         for i in range(6):
             y[i] += dt * qv[i] + dt * dt / 6.0 * (a1[i] + a2[i] + a3[i])
             vs[i] = qv[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
