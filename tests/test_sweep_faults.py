@@ -412,3 +412,38 @@ def test_vanished_directory_mid_sweep(work, case, tmp_path):
     line = err.strip().splitlines()[-1]
     assert "cannot write" in line and "No such file or directory" in line
     assert "Traceback" not in err
+
+
+# -- a worker's own BEM processes ---------------------------------------------------------------
+
+
+def test_a_worker_that_solved_a_database_keeps_no_bem_processes(tmp_path, monkeypatch):
+    """A sweep worker that prepared a loading condition with a Capytaine solve in processes
+    of its own (SHIPSTAB_BEM_JOBS 2) shuts them down before it returns: loky retires a worker
+    that grew by > 300 MB (the first solve and numba's first compile), and a retiring worker
+    with idle BEM processes waited on exit for their 300-s timeout and held the other worker
+    up (a first `make demo` idle for 3.5 of its 7.5 minutes)."""
+    from shipstab_cli.case import load_case
+    from shipstab_cli.sweep.backends import LokyExecutor
+    from shipstab_cli.sweep.worker import WorkerSpec, warm
+
+    monkeypatch.setenv("SHIPSTAB_CACHE_DIR", str(tmp_path / "cache"))  # a solve, not a load
+    monkeypatch.setenv("SHIPSTAB_BEM_JOBS", "2")
+    text = BARGE.format(kg="[3.0]", n=1, duration=60).replace(
+        "panel_size: 2.5", "panel_size: 5.0").replace("radiation: none", "radiation: capytaine")
+    (tmp_path / "barge.yaml").write_text(text)
+    case = load_case(tmp_path / "barge.yaml")
+    ex = LokyExecutor(2)
+    try:
+        (res,) = list(ex.map_unordered(warm, WorkerSpec("bem-processes", case), [3.0]))
+        assert res.error == ""
+        assert list((tmp_path / "cache").rglob("*.nc")), "no database was solved"
+        me = os.getpid()
+        workers = [p for p in psutil.Process(me).children()
+                   if "resource_tracker" not in " ".join(p.cmdline())]
+        assert len(workers) == 2
+        left = [c for w in workers for c in w.children(recursive=True)
+                if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
+        assert not left, f"{len(left)} BEM process(es) still alive under the workers"
+    finally:
+        ex.close()

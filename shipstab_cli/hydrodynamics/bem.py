@@ -882,6 +882,23 @@ def start_processes(jobs: int, n_threads: int = 1):
             joblib.delayed(_import_capytaine)() for _ in range(jobs))
 
 
+def stop_processes() -> None:
+    """Shut down the processes of :func:`start_processes` and :func:`solve_in_processes`
+    (joblib's reusable loky executor), if this process has them, and wait for them to exit.
+
+    Left running they would idle up to loky's timeout (300 s). A sweep's worker calls this
+    after preparing a loading condition: loky retires a worker that has grown by more than
+    ~300 MB between tasks (its leak guard; a first BEM solve with numba's first compile does),
+    and such a worker does not tell the executors it started itself that it is leaving, so it
+    waited on exit for its idle BEM processes' timeout while holding the other workers up
+    (measured: a first `make demo` idle for 3.5 of its 7.5 minutes)."""
+    from joblib.externals.loky import reusable_executor
+
+    executor = getattr(reusable_executor, "_executor", None)
+    if executor is not None:
+        executor.shutdown(wait=True)
+
+
 def _process_pool(n_threads: int):
     """joblib's configuration of the BEM processes: loky, ``n_threads`` threads each. One
     place for :func:`start_processes` and :func:`solve_in_processes`: the solve reuses the

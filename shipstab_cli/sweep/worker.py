@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import multiprocessing
 import os
 import signal
 import threading
@@ -99,6 +100,13 @@ class _State:
                                               use_cache=self.use_cache), "")
         except Exception as exc:  # noqa: BLE001 - reported as diverged runs with a warning
             value = (None, f"{type(exc).__name__}: {exc}")
+        finally:
+            if multiprocessing.parent_process() is not None:
+                # a worker process: its BEM solve's processes are done with (a worker that
+                # leaves with them still idle waits for them: bem.stop_processes)
+                from ..hydrodynamics.bem import stop_processes
+
+                stop_processes()
         self.prepared[key] = value
         while len(self.prepared) > _PREPARED_KEEP:
             self.prepared.popitem(last=False)
