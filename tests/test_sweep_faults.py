@@ -433,14 +433,15 @@ def test_a_worker_that_solved_a_database_keeps_no_bem_processes(tmp_path, monkey
         "panel_size: 2.5", "panel_size: 5.0").replace("radiation: none", "radiation: capytaine")
     (tmp_path / "barge.yaml").write_text(text)
     case = load_case(tmp_path / "barge.yaml")
+    me = psutil.Process(os.getpid())
+    before = {p.pid for p in me.children()}  # other tests' pools in this process
     ex = LokyExecutor(2)
     try:
         (res,) = list(ex.map_unordered(warm, WorkerSpec("bem-processes", case), [3.0]))
         assert res.error == ""
         assert list((tmp_path / "cache").rglob("*.nc")), "no database was solved"
-        me = os.getpid()
-        workers = [p for p in psutil.Process(me).children()
-                   if "resource_tracker" not in " ".join(p.cmdline())]
+        workers = [p for p in me.children() if p.pid not in before
+                   and "resource_tracker" not in " ".join(p.cmdline())]
         assert len(workers) == 2
         left = [c for w in workers for c in w.children(recursive=True)
                 if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
