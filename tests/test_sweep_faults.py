@@ -109,12 +109,20 @@ def descendants(pid: int) -> list[psutil.Process]:
         return []
 
 
+def _alive(p: psutil.Process) -> bool:
+    """Running and not a zombie (False for a process gone in between)."""
+    try:
+        return p.is_running() and p.status() != psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:
+        return False
+
+
 def wait_gone(procs: list[psutil.Process], timeout: float) -> list[psutil.Process]:
     """The processes still alive (not zombies) after ``timeout`` s."""
     deadline = time.monotonic() + timeout
     alive = procs
     while alive and time.monotonic() < deadline:
-        alive = [p for p in alive if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+        alive = [p for p in alive if _alive(p)]
         time.sleep(0.1)
     return alive
 
@@ -443,8 +451,7 @@ def test_a_worker_that_solved_a_database_keeps_no_bem_processes(tmp_path, monkey
         workers = [p for p in me.children() if p.pid not in before
                    and "resource_tracker" not in " ".join(p.cmdline())]
         assert len(workers) == 2
-        left = [c for w in workers for c in w.children(recursive=True)
-                if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
+        left = [c for w in workers for c in w.children(recursive=True) if _alive(c)]
         assert not left, f"{len(left)} BEM process(es) still alive under the workers"
     finally:
         ex.close()
