@@ -109,6 +109,11 @@ def descendants(pid: int) -> list[psutil.Process]:
         return []
 
 
+def _not_trackers(procs: list[psutil.Process]) -> list[psutil.Process]:
+    """``procs`` without loky's resource tracker (a child of the sweep, not a worker)."""
+    return [p for p in procs if "resource_tracker" not in " ".join(p.cmdline())]
+
+
 def _alive(p: psutil.Process) -> bool:
     """Running and not a zombie (False for a process gone in between)."""
     try:
@@ -241,7 +246,7 @@ def _kill_one_worker(proc: subprocess.Popen, backend: str) -> None:
     kids = descendants(proc.pid)
     if backend == "dask":  # the worker processes are the nannies' children
         kids = [k for k in kids if k.ppid() != proc.pid] or kids
-    victims = [k for k in kids if "resource_tracker" not in " ".join(k.cmdline())]
+    victims = _not_trackers(kids)
     assert victims
     victims[0].kill()
 
@@ -448,8 +453,7 @@ def test_a_worker_that_solved_a_database_keeps_no_bem_processes(tmp_path, monkey
         (res,) = list(ex.map_unordered(warm, WorkerSpec("bem-processes", case), [3.0]))
         assert res.error == ""
         assert list((tmp_path / "cache").rglob("*.nc")), "no database was solved"
-        workers = [p for p in me.children() if p.pid not in before
-                   and "resource_tracker" not in " ".join(p.cmdline())]
+        workers = _not_trackers([p for p in me.children() if p.pid not in before])
         assert len(workers) == 2
         left = [c for w in workers for c in w.children(recursive=True) if _alive(c)]
         assert not left, f"{len(left)} BEM process(es) still alive under the workers"
