@@ -9,11 +9,13 @@ and with the hydrodynamic databases in the cache (the first solve is timed separ
 * intact DTMB 5415 with Capytaine radiation (``cases/dtmb5415.yaml`` without its openings);
 * damaged DTMB 5415 (``cases/dtmb5415.yaml``: two rooms quasi-static);
 * damaged Ro-Ro (``cases/roro_ntua.yaml``: engine rooms quasi-static, vehicle deck shallow
-  water), at KG 6.914 m in Hs 2.5 m — its validation condition, a run that survives;
+  water), at its model's KG 6.914 m in Hs 2.0 m: a run that survives the whole 1800 s with
+  water on the vehicle deck (~1500 t aboard at the end; until 2026-12-21 the bench ran Hs 2.5 m,
+  which capsizes at 896 s, so its factor covered half a run);
 
 plus the start-up of ``shipstab simulate`` (cache present): the wall time of a 0.1 s run from
 the shell, less that run's own integration — so the command to its first step and its exit —
-in calm water and in the Ro-Ro's Hs 2.5 m sea (the irregular run also sets up the spectrum and
+in calm water and in the Ro-Ro's Hs 2.0 m sea (the irregular run also sets up the spectrum and
 its components); the best of five, as the VM's speed swings between minutes.
 
 Each run is repeated ``--repeat`` times (same realisation) and the best wall time counts; the
@@ -43,7 +45,7 @@ WORKLOADS = (
     # name, case file, KG (m), Hs (m), damaged
     ("intact DTMB 5415, radiation", "cases/dtmb5415.yaml", 7.555, 4.0, False),
     ("damaged DTMB 5415 (2 rooms)", "cases/dtmb5415.yaml", 7.555, 4.0, True),
-    ("damaged Ro-Ro (3 rooms, SW deck)", "cases/roro_ntua.yaml", 6.914, 2.5, True),
+    ("damaged Ro-Ro (3 rooms, SW deck)", "cases/roro_ntua.yaml", 6.914, 2.0, True),
 )
 
 
@@ -104,9 +106,9 @@ def main() -> None:
               f"{row['max_abs_roll_deg']:.1f} deg (best of {len(r['walls'])}: "
               f"{', '.join(f'{w:.2f}' for w in r['walls'])} s)")
     calm = startup("cases/roro_ntua.yaml", 6.914, 5)
-    sea = startup("cases/roro_ntua.yaml", 6.914, 5, hs=2.5)
+    sea = startup("cases/roro_ntua.yaml", 6.914, 5, hs=2.0)
     print(f"  shipstab simulate start-up and exit (cache present; best of 5): calm water "
-          f"{calm:.2f} s, Hs 2.5 m {sea:.2f} s")
+          f"{calm:.2f} s, Hs 2.0 m {sea:.2f} s")
 
 
 if __name__ == "__main__":
