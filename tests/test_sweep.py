@@ -373,6 +373,31 @@ def test_progress_modes():
     assert quiet.getvalue() == ""
 
 
+def test_eta_leaves_out_the_workers_start_up():
+    """Two workers whose first batches carry a 90-s start-up (a fresh kernel compile), then
+    10 s per batch of 5 runs each: the steady rate is 1 run/s. Once both workers can have
+    delivered a batch after the first one, the ETA is within 30 % of the true time left (it
+    was 10× too long when the rate counted from the start of the runs, compile included)."""
+    import io
+
+    from shipstab_cli.sweep.progress import Progress, format_seconds
+
+    now = [0.0]
+    p = Progress(120, mode="tty", stream=io.StringIO(), workers=2, clock=lambda: now[0])
+    p.start_runs()
+    # worker A's and B's first batches (start-up + 10 s), then their next ones every 10 s
+    for i, t in enumerate((100.0, 101.0, 110.0, 111.0, 120.0, 121.0, 130.0, 131.0)):
+        now[0] = t
+        p.add(5, 0)
+        left = p.total - p.done  # runs; the true time left is `left` seconds (1 run/s)
+        if i < 2:  # only the first batches: from the start of the runs
+            assert p._eta(t) == format_seconds(t / p.done * left)
+        else:
+            eta = (t - 100.0) / (p.done - 5) * left
+            assert p._eta(t) == format_seconds(eta) and 0.7 * left <= eta <= 1.1 * left
+    assert p._eta(now[0]) == "1m11s"  # 31 s / 35 runs × 80 runs left (80 s in truth)
+
+
 def _plan_runs(plan, outcome, stop_after=None, partial=0):
     """Drive a SeriesPlan with outcome(kg, j) -> str; with stop_after=R, report only the first
     ``partial`` tasks of round R and stop (an interrupted sweep). Returns the set of runs."""

@@ -384,7 +384,8 @@ def _run_sweep(case: Any, ship: Any, out: OutputDir, options: SweepOptions,
     progress = Progress(len(grid), done=n_resumed, capsizes=n_done_caps,
                         mode=options.progress,
                         label="runs" if not options.adaptive else "runs of the full grid",
-                        eta=not options.adaptive)
+                        eta=not options.adaptive,
+                        workers=executor.jobs if executor is not None else options.jobs)
     if n_resumed:
         progress.message(f"resuming: {n_resumed} run(s) already done in {out.path}")
     spec = WorkerSpec(shash, case, options.use_cache)

@@ -4,12 +4,18 @@ Terminal: ``\\r``-redrawn ``[#####.....] 1234/5000 runs  capsizes 321  elapsed 1
 (at most 10 redraws a second; an adaptive sweep counts against the full grid, without ETA).
 Not a terminal (CI logs, pipes): one plain line per ~10 % of the
 runs or per 30 s, whichever comes first. ``--quiet``: nothing.
+
+ETA: the runs left times the time per run, the latter measured from the first finished batch
+on once ``workers`` more batches have come in — each worker's first batch carries its start-up
+(loading or compiling the kernel: ~1.5 min on a fresh installation), which would otherwise
+count as run time — and from the start of the runs until then.
 """
 
 from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from typing import TextIO
 
 __all__ = ["Progress", "format_seconds"]
@@ -26,10 +32,14 @@ def format_seconds(seconds: float) -> str:
 
 
 class Progress:
-    """Counts runs and capsizes; draws them in ``mode`` ``tty`` | ``plain`` | ``quiet``."""
+    """Counts runs and capsizes; draws them in ``mode`` ``tty`` | ``plain`` | ``quiet``.
+
+    ``workers``: the processes running batches (the ETA's rate waits for that many batches
+    after the first); ``clock``: seconds, monotonic (a test passes its own)."""
 
     def __init__(self, total: int, *, done: int = 0, capsizes: int = 0, mode: str = "plain",
-                 stream: TextIO | None = None, label: str = "runs", eta: bool = True):
+                 stream: TextIO | None = None, label: str = "runs", eta: bool = True,
+                 workers: int = 1, clock: Callable[[], float] = time.monotonic):
         self.total = total
         self.done = done
         self.capsizes = capsizes
@@ -37,7 +47,9 @@ class Progress:
         self.stream = stream if stream is not None else sys.stderr
         self.label = label
         self.show_eta = eta
-        self._t0 = time.monotonic()
+        self.workers = max(1, int(workers))
+        self._clock = clock
+        self._t0 = clock()
         self._last_draw = 0.0
         self._last_plain_done = done
         self._last_plain_t = self._t0
@@ -49,14 +61,14 @@ class Progress:
     def start_runs(self) -> None:
         """The runs begin (after any preparation): the ETA's rate is measured from here."""
         if self._first is None:
-            self._rate_ref = (time.monotonic(), self.done)
+            self._rate_ref = (self._clock(), self.done)
 
     def add(self, runs: int, capsizes: int) -> None:
         """Count a finished batch."""
-        # the rate is measured from the first batch on (worker start-up is not in it) once a
-        # few more batches have come in
+        # the rate is measured from the first batch on (worker start-up is not in it) once
+        # every worker can have delivered a batch after it (module docstring)
         if self._first is None:
-            self._first = (time.monotonic(), self.done + runs)
+            self._first = (self._clock(), self.done + runs)
         self._batches += 1
         self.done += runs
         self.capsizes += capsizes
@@ -76,7 +88,8 @@ class Progress:
     def _eta(self, now: float) -> str:
         if self.total <= self.done or not self.show_eta:
             return "--"
-        if self._first is not None and self._batches >= 4 and self.done > self._first[1]:
+        if (self._first is not None and self._batches > self.workers
+                and self.done > self._first[1]):
             t_ref, done_ref = self._first
         else:
             t_ref, done_ref = self._rate_ref
@@ -92,7 +105,7 @@ class Progress:
                 f"ETA {self._eta(now)}")
 
     def _draw(self, force: bool = False) -> None:
-        now = time.monotonic()
+        now = self._clock()
         if self.mode == "tty":
             if not force and now - self._last_draw < 0.1 and self.done < self.total:
                 return
