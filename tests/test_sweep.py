@@ -396,6 +396,15 @@ def test_eta_leaves_out_the_workers_start_up():
             eta = (t - 100.0) / (p.done - 5) * left
             assert p._eta(t) == format_seconds(eta) and 0.7 * left <= eta <= 1.1 * left
     assert p._eta(now[0]) == "1m11s"  # 31 s / 35 runs × 80 runs left (80 s in truth)
+    # with the runs' own wall times the first batches give the ETA already: the first run of
+    # each worker took 90 s (the compile), the others 2 s (one time unknown): 2 s × 110 / 2
+    q = Progress(120, mode="quiet", workers=2, clock=lambda: now[0])
+    now[0] = 0.0
+    q.start_runs()
+    for t in (100.0, 101.0):
+        now[0] = t
+        q.add(5, 0, [90.0, 2.0, 2.0, float("nan"), 2.0])
+    assert q._eta(now[0]) == "1m50s"
 
 
 def _plan_runs(plan, outcome, stop_after=None, partial=0):

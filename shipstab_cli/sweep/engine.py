@@ -236,7 +236,8 @@ class _Runner:
             if keep_rows:
                 rows.extend({k: r[k] for k in ("variant", "kg_m", "hs_m", "tp_s",
                                                "realisation", "outcome")} for r in res.rows)
-            self.progress.add(len(res.rows), sum(r["outcome"] == "capsize" for r in res.rows))
+            self.progress.add(len(res.rows), sum(r["outcome"] == "capsize" for r in res.rows),
+                              [r["wall_s"] for r in res.rows])
         return rows
 
 

@@ -5,17 +5,20 @@ Terminal: ``\\r``-redrawn ``[#####.....] 1234/5000 runs  capsizes 321  elapsed 1
 Not a terminal (CI logs, pipes): one plain line per ~10 % of the
 runs or per 30 s, whichever comes first. ``--quiet``: nothing.
 
-ETA: the runs left times the time per run, the latter measured from the first finished batch
-on once ``workers`` more batches have come in — each worker's first batch carries its start-up
-(loading or compiling the kernel: ~1.5 min on a fresh installation), which would otherwise
-count as run time — and from the start of the runs until then.
+ETA: the runs left times the time per run over the workers. Once ``workers`` more batches have
+come in after the first one, the time per run is measured from that first finished batch on
+(each worker's first batch carries its start-up — loading or compiling the kernel, ~1.5 min on
+a fresh installation — which would otherwise count as run time). Until then it is the mean of
+the finished runs' own wall times (``wall_s``) but the ``workers`` longest (the runs that
+compiled), over the workers; with no run times, the rate since the start of the runs.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import TextIO
 
 __all__ = ["Progress", "format_seconds"]
@@ -57,19 +60,21 @@ class Progress:
         self._first: tuple[float, int] | None = None
         self._batches = 0
         self._rate_ref = (self._t0, done)
+        self._run_s: list[float] = []
 
     def start_runs(self) -> None:
         """The runs begin (after any preparation): the ETA's rate is measured from here."""
         if self._first is None:
             self._rate_ref = (self._clock(), self.done)
 
-    def add(self, runs: int, capsizes: int) -> None:
-        """Count a finished batch."""
+    def add(self, runs: int, capsizes: int, run_seconds: Sequence[float] = ()) -> None:
+        """Count a finished batch; ``run_seconds``: its runs' own wall times (s), if known."""
         # the rate is measured from the first batch on (worker start-up is not in it) once
         # every worker can have delivered a batch after it (module docstring)
         if self._first is None:
             self._first = (self._clock(), self.done + runs)
         self._batches += 1
+        self._run_s.extend(x for x in map(float, run_seconds) if math.isfinite(x))
         self.done += runs
         self.capsizes += capsizes
         self._draw()
@@ -88,15 +93,19 @@ class Progress:
     def _eta(self, now: float) -> str:
         if self.total <= self.done or not self.show_eta:
             return "--"
+        left = self.total - self.done
         if (self._first is not None and self._batches > self.workers
                 and self.done > self._first[1]):
             t_ref, done_ref = self._first
+        elif len(self._run_s) > self.workers:
+            kept = sorted(self._run_s)[:-self.workers]
+            return format_seconds(sum(kept) / len(kept) * left / self.workers)
         else:
             t_ref, done_ref = self._rate_ref
         ran = self.done - done_ref
         if ran <= 0:
             return "--"
-        return format_seconds((now - t_ref) / ran * (self.total - self.done))
+        return format_seconds((now - t_ref) / ran * left)
 
     def _text(self, now: float) -> str:
         frac = self.done / self.total if self.total else 1.0
