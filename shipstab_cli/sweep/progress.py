@@ -74,7 +74,8 @@ class Progress:
         if self._first is None:
             self._first = (self._clock(), self.done + runs)
         self._batches += 1
-        self._run_s.extend(x for x in map(float, run_seconds) if math.isfinite(x))
+        if self._batches <= self.workers:  # the ETA reads them only until then
+            self._run_s.extend(x for x in map(float, run_seconds) if math.isfinite(x))
         self.done += runs
         self.capsizes += capsizes
         self._draw()
