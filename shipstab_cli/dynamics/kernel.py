@@ -58,6 +58,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from ..flooding.seam import flood_record, flood_snapshot, flood_start
 from ..waves.table import _aligned, _n_bins, _phasor_steps, level_affine, level_bins, time_phasor
 from .hull_pressure import face_span, face_weights, hull_weights

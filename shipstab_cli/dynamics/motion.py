@@ -20,6 +20,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from ..flooding.seam import flood_advance, flood_mass, flood_stage
 from ..waves.table import _interp
 from .hull_pressure import _hydro

@@ -24,6 +24,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 
 def _csr(m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Compressed sparse rows of the dense (r, c) matrix m: (row pointers (r + 1,) int64,

@@ -8,6 +8,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 # Outcome codes of :func:`~shipstab_cli.dynamics.kernel.simulate`.
 SURVIVE, CAPSIZE_ROLL, CAPSIZE_MEAN_HEEL, DIVERGED, SINK = 0, 1, 2, 3, 4
 

@@ -16,6 +16,7 @@ import math
 
 import numba as nb
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from ..waves.table import _EPS_Z, _interp
 
 

@@ -25,6 +25,8 @@ import hashlib
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 _THIRD = 1.0 / 3.0
 
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from . import shallow_water_room as swr
 from .flow import openings_flow
 from .quasi_static import _simplify_compartments, room_stage

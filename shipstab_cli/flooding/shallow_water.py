@@ -52,6 +52,8 @@ import numpy as np
 from numba import types
 from numba.extending import intrinsic
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 CFL = 0.45
 """Courant number of the sub-steps: Δt Σ_dir (|u| + c)/Δ ≤ CFL (positivity needs ≤ 1/2)."""
 
@@ -397,9 +399,8 @@ def is_dry(act, h, hu, hv) -> bool:
 
 @nb.njit(cache=True, error_model="numpy")
 def cube_roots(act, h, out) -> None:
-    """out ← h^{1/3} of every water cell (for :func:`_friction`), by :func:`_cbrt`: the C
-    library's ``cbrt`` (what ``np.cbrt`` compiles to here) bit for bit, in a loop that
-    vectorises."""
+    """out ← h^{1/3} of every water cell (for :func:`_friction`), by :func:`_cbrt` (within one
+    ulp of the exact root), in a loop that vectorises."""
     for k in range(act.shape[0]):
         out[k] = _cbrt(h[k]) if act[k] != 0 and h[k] > 0.0 else 0.0
 
@@ -420,45 +421,38 @@ def _as_float(typingctx, x):
     return types.float64(types.int64), codegen
 
 
-_CBRT2 = 1.2599210498948731648
-_SQR_CBRT2 = 1.5874010519681994748
-_F_M2, _F_M1, _F_P1, _F_P2 = 1.0 / _SQR_CBRT2, 1.0 / _CBRT2, _CBRT2, _SQR_CBRT2
+# The cube root's first guess: the bits of x, read as an integer, divided by 3 and offset so
+# that cube_root(1) ≈ 1 — a third of x's exponent and (roughly) of its log-mantissa (the
+# integer-arithmetic trick of Blinn 1997, "Floating-point tricks", IEEE Computer Graphics and
+# Applications 17(4)). The offset is (2/3)·1023·2⁵² (exact at x = 1) less 0.0335·2⁵², which
+# balances the guess's relative error over every mantissa to within ±3.2 % (found here by
+# scanning the offset over 2·10⁵ log-uniform x; 5.8 % one-sided without it).
+_CBRT_GUESS = (682 << 52) - round(0.0335 * 2.0**52)
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def _cbrt(x: float) -> float:
-    """x^{1/3} for a finite x > 0: the C library's cube root (glibc's generic ``__cbrt``,
-    which ``np.cbrt`` calls in a numba kernel; NumPy's own ufunc is another implementation)
-    written out with the same operations in the same order, so the same value bit for bit
-    (checked over 4·10⁷ values spanning every exponent, subnormals included, and in
-    ``tests/test_shallow_water.py``), but without its calls to ``frexp`` and ``ldexp``
-    (~20 ns a cell of the Ro-Ro's deck, 3 % of a damaged run) and branch-free.
+    """x^{1/3} for a finite x > 0, within one unit in the last place of the exact root
+    (measured 0.92 ulp at most against 50-digit references over every exponent, subnormals
+    included: ``tests/test_shallow_water.py``), branch-free so that :func:`cube_roots`
+    vectorises, and without the C library's ``frexp``/``ldexp`` calls (~20 ns a cell of the
+    Ro-Ro's deck).
 
-    x = x_m 2^e with x_m in [0.5, 1) (the exponent and mantissa bits); u a degree-6
-    polynomial guess of x_m^{1/3}, one Halley step y = u (u³ + 2 x_m)/(2 u³ + x_m), times
-    2^{r/3} for r = e mod 3 (C's remainder, signed), then scaled by 2^{e/3} (C's truncated
-    quotient; an exact power of two: the result is normal). The polynomial's coefficients
-    are those of glibc's ``sysdeps/ieee754/dbl-64/s_cbrt.c`` (LGPL-2.1), which the same
-    values need."""
-    sub = x < 2.2250738585072014e-308  # subnormal: scaled by 2^54 first, as frexp does
-    xs = x * 18014398509481984.0 if sub else x
-    b = _as_int(xs)
-    e = ((b >> 52) & 0x7FF) - 1022 - (54 if sub else 0)
-    xm = _as_float((b & -0x7FF0000000000001) | (1022 << 52))  # the sign and mantissa bits
-    u = (0.354895765043919860 + ((1.50819193781584896 + ((-2.11499494167371287 + (
-        (2.44693122563534430 + ((-1.83469277483613086 + (
-            0.784932344976639262 - 0.145263899385486377 * xm) * xm) * xm)) * xm)) * xm))
-        * xm))
-    t2 = u * u * u
-    q = e // 3
-    r = e - 3 * q  # floor division's remainder, 0..2; C's is negative for e < 0
-    neg = (e < 0) & (r != 0)
-    q = q + 1 if neg else q
-    r = r - 3 if neg else r
-    f = _F_M2 if r == -2 else (_F_M1 if r == -1 else (1.0 if r == 0 else (
-        _F_P1 if r == 1 else _F_P2)))
-    y = u * (t2 + 2.0 * xm) / (2.0 * t2 + xm) * f
-    return y * _as_float((q + 1023) << 52)
+    The guess y₀ of :data:`_CBRT_GUESS` (relative error ≤ 3.2 %), then three Halley steps for
+    f(y) = y³ − x, written as corrections, y ← y − y (y³ − x)/(2y³ + x) (cubic convergence:
+    3e-2 → 3e-5 → 3e-14 → round-off; the correction's ratio is formed before the product with
+    y, which would underflow for x below ~1e-250). A subnormal x is scaled by 2⁵⁴ first and
+    its root by 2⁻¹⁸, an x above 10³⁰⁰ by 2⁻⁵⁴ and 2¹⁸."""
+    sub = x < 2.2250738585072014e-308
+    big = x > 1e300  # 2y³ + x would overflow near the largest floats
+    xs = x * 18014398509481984.0 if sub else (x * 5.551115123125783e-17 if big else x)
+    # b/3 in floating point: exact enough for a guess (b < 2⁶³, 53 bits kept) and, unlike the
+    # integer division, vectorised
+    y = _as_float(np.int64(float(_as_int(xs)) * (1.0 / 3.0)) + _CBRT_GUESS)
+    for _ in range(3):
+        t = y * y * y
+        y = y - y * ((t - xs) / (2.0 * t + xs))
+    return y * (3.814697265625e-06 if sub else (262144.0 if big else 1.0))
 
 
 @nb.njit(cache=True, error_model="numpy")

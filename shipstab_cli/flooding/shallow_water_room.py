@@ -45,6 +45,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from ..waves.table import _EPS_Z, _interp
 from .flow import panel_flow
 from .shallow_water import (

@@ -12,6 +12,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from .mesh import TriMesh
 
 # Query points are nudged by these irrational fractions of a millimetre before ray casting so

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from ..geometry.mesh import TriMesh, merge_vertices
 from ..hydrostatics.kernel import clip_triangle, pose_vertices
 from .green_tabulation import green_function

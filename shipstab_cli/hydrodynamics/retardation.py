@@ -59,6 +59,8 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 _trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy < 2 has only trapz
 
 DEFAULT_T_MAX = 40.0

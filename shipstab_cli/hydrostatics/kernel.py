@@ -32,6 +32,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 # Indices of the output vector of :func:`clip_integrate`.
 VOL, MX, MY, MZ, AWP, SX, SY, IXX, IYY, IXY, AREA = range(11)
 N_OUT = 11

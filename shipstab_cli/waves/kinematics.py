@@ -42,6 +42,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 __all__ = [
     "elevation",
     "elevation_line",

@@ -39,6 +39,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
+
 # A vertex is dry without a look-up when it is this far (m) above the highest tabulated
 # elevation; the bound on the deepest z′ gets the same margin (round-off of the interpolant).
 _EPS_Z = 1e-9

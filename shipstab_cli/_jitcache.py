@@ -1,0 +1,100 @@
+"""numba's on-disk kernel cache, invalidated when any of shipstab's kernel sources changes.
+
+numba keys a cached function by its own source file alone (a SHA-256 of that file's bytes),
+so a kernel that inlines or calls a function of another file — the time loop calls the
+floodwater, the hull pressure, the wave tables, each in a file of its own — loads its old
+machine code after that other file changed: after a ``git pull`` into an editable install
+(``make setup`` installs so) or a developer's edit, ``shipstab simulate`` would run the old
+physics without a word. Importing this module (every module that defines
+``@nb.njit(cache=True)`` kernels does, before its first one; a test checks it) puts locators in
+front of numba's own that keep the same cache folders (``NUMBA_CACHE_DIR`` when set, else the
+source's ``__pycache__``, else numba's user-wide folder) but stamp every cached kernel of this
+package with the SHA-256 of all of its kernel sources (:func:`package_stamp`): a change to any
+of them recompiles each kernel once (about 1.5 min for the damaged Ro-Ro's time loop) instead
+of running stale code. Built on numba's cache-locator classes (``numba.core.caching``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from numba.core import caching
+
+__all__ = ["install", "kernel_sources", "package_stamp"]
+
+_PACKAGE = Path(__file__).resolve().parent
+_STAMP: bytes | None = None
+
+
+def kernel_sources(package: Path = _PACKAGE) -> list[tuple[str, bytes]]:
+    """(path relative to ``package``, bytes) of every ``.py`` file below it that mentions
+    ``njit``, sorted by path: the sources whose change must recompile the kernels."""
+    out = []
+    for path in sorted(package.rglob("*.py")):
+        data = path.read_bytes()
+        if b"njit" in data:
+            out.append((path.relative_to(package).as_posix(), data))
+    return out
+
+
+def package_stamp(package: Path = _PACKAGE) -> bytes:
+    """SHA-256 of the names and bytes of :func:`kernel_sources` (computed once per process for
+    this package): the source stamp of every cached kernel of shipstab."""
+    global _STAMP
+    if package == _PACKAGE and _STAMP is not None:
+        return _STAMP
+    h = hashlib.sha256()
+    for name, data in kernel_sources(package):
+        h.update(name.encode() + b"\0")
+        h.update(hashlib.sha256(data).digest())
+    stamp = h.digest()
+    if package == _PACKAGE:
+        _STAMP = stamp
+    return stamp
+
+
+def _in_package(py_file: str) -> bool:
+    try:
+        return Path(py_file).resolve().is_relative_to(_PACKAGE)
+    except (OSError, ValueError):
+        return False
+
+
+class _PackageStamped:
+    """A numba cache locator for this package's kernels only, stamped by the whole package."""
+
+    def get_source_stamp(self) -> bytes:
+        return package_stamp()
+
+    @classmethod
+    def from_function(cls, py_func, py_file):  # noqa: ANN001, ANN206 (numba's signature)
+        if not _in_package(py_file):
+            return None
+        return super().from_function(py_func, py_file)
+
+
+class _UserProvided(_PackageStamped, caching.UserProvidedCacheLocator):
+    pass
+
+
+class _InTree(_PackageStamped, caching.InTreeCacheLocator):
+    pass
+
+
+class _UserWide(_PackageStamped, caching.UserWideCacheLocator):
+    pass
+
+
+_LOCATORS = [_UserProvided, _InTree, _UserWide]
+
+
+def install() -> None:
+    """Put the package-stamped locators first in numba's list (idempotent)."""
+    current = caching.CacheImpl._locator_classes
+    if current[:len(_LOCATORS)] != _LOCATORS:
+        caching.CacheImpl._locator_classes = [*_LOCATORS,
+                                              *(c for c in current if c not in _LOCATORS)]
+
+
+install()
