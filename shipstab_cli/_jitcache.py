@@ -74,15 +74,20 @@ class _PackageStamped:
         return super().from_function(py_func, py_file)
 
 
-class _UserProvided(_PackageStamped, caching.UserProvidedCacheLocator):
+def _numba(name: str):  # noqa: ANN202
+    """numba's class ``name`` (public since numba 0.6x, with a leading underscore before)."""
+    return getattr(caching, name, None) or getattr(caching, "_" + name)
+
+
+class _UserProvided(_PackageStamped, _numba("UserProvidedCacheLocator")):
     pass
 
 
-class _InTree(_PackageStamped, caching.InTreeCacheLocator):
+class _InTree(_PackageStamped, _numba("InTreeCacheLocator")):
     pass
 
 
-class _UserWide(_PackageStamped, caching.UserWideCacheLocator):
+class _UserWide(_PackageStamped, _numba("UserWideCacheLocator")):
     pass
 
 
@@ -91,10 +96,10 @@ _LOCATORS = [_UserProvided, _InTree, _UserWide]
 
 def install() -> None:
     """Put the package-stamped locators first in numba's list (idempotent)."""
-    current = caching.CacheImpl._locator_classes
+    impl = _numba("CacheImpl")
+    current = impl._locator_classes
     if current[:len(_LOCATORS)] != _LOCATORS:
-        caching.CacheImpl._locator_classes = [*_LOCATORS,
-                                              *(c for c in current if c not in _LOCATORS)]
+        impl._locator_classes = [*_LOCATORS, *(c for c in current if c not in _LOCATORS)]
 
 
 install()
