@@ -16,42 +16,29 @@ of running stale code. Built on numba's cache-locator classes (``numba.core.cach
 
 from __future__ import annotations
 
-import hashlib
+import functools
 from pathlib import Path
 
 from numba.core import caching
 
+from .diskcache import code_digest
+
 __all__ = ["install", "kernel_sources", "package_stamp"]
 
 _PACKAGE = Path(__file__).resolve().parent
-_STAMP: bytes | None = None
 
 
-def kernel_sources(package: Path = _PACKAGE) -> list[tuple[str, bytes]]:
-    """(path relative to ``package``, bytes) of every ``.py`` file below it that mentions
-    ``njit``, sorted by path: the sources whose change must recompile the kernels."""
-    out = []
-    for path in sorted(package.rglob("*.py")):
-        data = path.read_bytes()
-        if b"njit" in data:
-            out.append((path.relative_to(package).as_posix(), data))
-    return out
+def kernel_sources(package: Path = _PACKAGE) -> list[Path]:
+    """Every ``.py`` file below ``package`` that mentions ``njit``, sorted: the sources whose
+    change must recompile the kernels."""
+    return sorted(p for p in package.rglob("*.py") if b"njit" in p.read_bytes())
 
 
-def package_stamp(package: Path = _PACKAGE) -> bytes:
-    """SHA-256 of the names and bytes of :func:`kernel_sources` (computed once per process for
-    this package): the source stamp of every cached kernel of shipstab."""
-    global _STAMP
-    if package == _PACKAGE and _STAMP is not None:
-        return _STAMP
-    h = hashlib.sha256()
-    for name, data in kernel_sources(package):
-        h.update(name.encode() + b"\0")
-        h.update(hashlib.sha256(data).digest())
-    stamp = h.digest()
-    if package == _PACKAGE:
-        _STAMP = stamp
-    return stamp
+@functools.cache
+def package_stamp(package: Path = _PACKAGE) -> str:
+    """:func:`~shipstab_cli.diskcache.code_digest` of :func:`kernel_sources` (once per
+    process): the source stamp of every cached kernel of shipstab."""
+    return code_digest(*kernel_sources(package))
 
 
 def _in_package(py_file: str) -> bool:
@@ -64,7 +51,7 @@ def _in_package(py_file: str) -> bool:
 class _PackageStamped:
     """A numba cache locator for this package's kernels only, stamped by the whole package."""
 
-    def get_source_stamp(self) -> bytes:
+    def get_source_stamp(self) -> str:
         return package_stamp()
 
     @classmethod

@@ -31,18 +31,20 @@ def test_every_kernel_module_imports_the_stamp_before_its_kernels():
 def test_the_stamp_changes_with_any_kernel_source_only(tmp_path):
     """Editing a kernel file (a comment in the deck solver) changes the stamp every kernel is
     cached under; editing a file without kernels (the HTML report) does not."""
-    copy = tmp_path / "shipstab_cli"
-    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
-    before = _jitcache.package_stamp(copy)
+    def edited(name: str, where: str | None) -> Path:
+        copy = tmp_path / name / "shipstab_cli"
+        shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+        if where is not None:
+            path = copy / where
+            path.write_text(path.read_text() + "\n# an edit\n")
+        return copy
+
+    before = _jitcache.package_stamp(edited("same", None))
     assert before == _jitcache.package_stamp(PACKAGE)
-    report = copy / "report" / "html.py"
-    assert b"njit" not in report.read_bytes()
-    report.write_text(report.read_text() + "\n# an edit\n")
-    assert _jitcache.package_stamp(copy) == before
-    deck = copy / "flooding" / "shallow_water.py"
-    deck.write_text(deck.read_text() + "\n# an edit\n")
-    assert _jitcache.package_stamp(copy) != before
-    names = [name for name, _ in _jitcache.kernel_sources(copy)]
+    assert b"njit" not in (PACKAGE / "report" / "html.py").read_bytes()
+    assert _jitcache.package_stamp(edited("report", "report/html.py")) == before
+    assert _jitcache.package_stamp(edited("deck", "flooding/shallow_water.py")) != before
+    names = [p.relative_to(PACKAGE).as_posix() for p in _jitcache.kernel_sources()]
     assert "flooding/shallow_water.py" in names and "dynamics/kernel.py" in names
 
 
