@@ -217,3 +217,110 @@ def test_flooding_transient_converges_in_time_step(tmp_path):
     heel = float(np.max(np.abs(ref["roll_deg"])))
     assert heel > 5.0
     assert np.max(np.abs(a["roll_deg"] - ref["roll_deg"])) < 0.005 * heel
+
+
+def _panel_sums(y, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, eta_max, fl, cell):
+    """The opening flows as the one-loop code summed them: each panel's panel_flow with the
+    full/empty stops, added to the rooms and the sea one by one in the panels' order (Python
+    floats: the same IEEE arithmetic)."""
+    from shipstab_cli.flooding.flow import panel_flow
+    from shipstab_cli.waves.table import _EPS_Z, _interp
+
+    mu, vmax, pos, area, cd, pa, pb, levels = fl[4], fl[5], fl[6], fl[7], fl[8], fl[9], fl[10], \
+        fl[11]
+    n_c = mu.shape[0]
+    out = [0.0] * (n_c + 1)
+    for q in range(area.shape[0]):
+        if cell[q, 0] >= 0 or cell[q, 1] >= 0:
+            continue
+        bx, by, bz = pos[q]
+        zp = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz + y[2]
+        a, b = int(pa[q]), int(pb[q])
+        if zp >= levels[a] and zp >= (eta_max + _EPS_Z if b < 0 else levels[b]):
+            continue
+        ex = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz + y[0]
+        ey = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz + y[1]
+        h_out = _interp(tab, s0, inv_ds, n_used, ex * cos_b + ey * sin_b, 0) if b < 0 \
+            else levels[b]
+        f = panel_flow(cd[q], area[q], zp, h_out, levels[a], g)
+        va = y[base + a]
+        if (f > 0.0 and va >= mu[a] * vmax[a]) or (f < 0.0 and va <= 0.0):
+            f = 0.0
+        if b >= 0:
+            vb = y[base + b]
+            if (f < 0.0 and vb >= mu[b] * vmax[b]) or (f > 0.0 and vb <= 0.0):
+                f = 0.0
+            out[b] -= f
+        else:
+            out[n_c] += f
+        out[a] += f
+    return np.array(out)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_opening_flows_are_the_panels_bernoulli_sums_bit_for_bit(seed):
+    """openings_flow (passes over the flow panels: look-ups, heads, vectorised square roots,
+    sums in registers) against the panel-by-panel loop it replaced, bit for bit: three rooms
+    (one full, one empty in some draws), shell panels into two of them and internal panels
+    between them interleaved in runs, a tilted and moved ship, sea levels from a wave table
+    that the panels overrun at both ends (the clamped look-up), panels above every level
+    and a shallow-water room's panels (left to its advance: not summed here)."""
+    from shipstab_cli.flooding import seam
+    from shipstab_cli.flooding.flow import openings_flow
+    from shipstab_cli.geometry.boxes import box_mesh
+
+    rng = np.random.default_rng(seed)
+    meshes = [box_mesh((10.0 * i, 10.0 * i + 10.0), (-5.0, 5.0), (-4.0, 2.0), 2.0)
+              for i in range(3)]
+    verts = np.concatenate([m.vertices for m in meshes])
+    faces = np.concatenate([m.faces for m in meshes])
+    vstart = np.cumsum([0] + [m.n_vertices for m in meshes])
+    fstart = np.cumsum([0] + [m.n_faces for m in meshes])
+    mu = np.array([0.95, 0.9, 1.0])
+    vmax = np.array([m.volume() for m in meshes])
+    n_p = 400
+    pos = np.column_stack([rng.uniform(-5.0, 40.0, n_p), rng.uniform(-6.0, 6.0, n_p),
+                           np.sort(rng.uniform(-4.0, 3.0, n_p))])
+    run = np.repeat(np.arange(n_p // 4), 4)  # runs of four panels into the same room
+    pa = (run % 3).astype(np.int64)
+    pb = np.where(run % 5 == 0, (pa + 1) % 3, np.where(run % 7 == 0, (pa + 2) % 3, -1))
+    area = rng.uniform(0.05, 0.1, n_p)
+    cd = rng.uniform(0.5, 0.7, n_p)
+    cell = -np.ones((n_p, 2), dtype=np.int64)
+    cell[rng.choice(n_p, 30, replace=False), 0] = 0  # a shallow-water room's panels
+    fl = seam.make_flood(verts, faces, vstart, fstart, mu, vmax, pos, area, cd, pa,
+                         pb.astype(np.int64), np.zeros(3))
+    fl = fl[:19] + (seam.flow_panels(pos, area, cd, pa, pb.astype(np.int64), cell, 3),)
+    n_rows, ds, s0 = 20, 1.5, 5.0  # s of 5-33.5 m: the panels overrun both ends
+    tab = np.ascontiguousarray(rng.normal(0.0, 0.8, (n_rows, 3)))
+    eta_max = float(tab[:, 0].max())
+    base = 12
+    y = np.zeros(base + 4)
+    y[0:3] = rng.uniform(-1.0, 1.0, 3)
+    phi, theta = rng.uniform(-0.4, 0.4), rng.uniform(-0.05, 0.05)
+    c, s = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    rot = np.array([[ct, s * st, c * st], [0.0, c, -s], [-st, s * ct, c * ct]])
+    y[base:base + 3] = mu * vmax * rng.uniform(0.1, 0.9, 3)
+    fl[11][:] = rng.uniform(-2.0, 1.0, 3)
+    if seed % 2:  # room 1 full with its level low (the sea and room 0 would flow in), room 2
+        # empty with its level high (it would flow out): the stops
+        y[base + 1] = mu[1] * vmax[1]
+        y[base + 2] = 0.0
+        fl[11][1:] = -2.0, 1.5
+    # waves along +x (the panels overrun the table at both ends) or along −x (the low end)
+    beta = rng.uniform(-0.5, 0.5) + (math.pi if seed % 3 == 2 else 0.0)
+    args = (y, base, G, math.cos(beta), math.sin(beta), rot, tab, s0, 1.0 / ds, n_rows,
+            eta_max)
+    want = _panel_sums(*args, fl, cell)
+    dy = np.full(base + 4, np.nan)
+    openings_flow(y, dy, base, G, math.cos(beta), math.sin(beta), rot, tab, s0, 1.0 / ds,
+                  n_rows, eta_max, fl)
+    got = dy[base:]
+    assert want[0] != 0.0 and want[3] != 0.0  # flows run (the draws are not all dry)
+    if seed % 2:  # the stops bind: rooms 1 and 2 half full would take and give water
+        y_free = y.copy()
+        y_free[base + 1:base + 3] = 0.5 * mu[1:] * vmax[1:]
+        free = _panel_sums(y_free, *args[1:], fl, cell)
+        assert want[1] == want[2] == 0.0 and free[1] > 0.0 and free[2] < 0.0
+    assert np.array_equal(got.view(np.uint64), want.view(np.uint64)), (got, want)

@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from . import shallow_water_room as swr
-from .flow import openings_flow
+from .flow import flow_panels, openings_flow
 from .quasi_static import _simplify_compartments, room_stage
 
 
@@ -98,7 +98,8 @@ def make_flood(comp_verts, comp_faces, comp_vstart, comp_fstart, comp_mu, comp_v
     compartment index, the grid of :class:`~shipstab_cli.flooding.deck_grid.DeckGrid` with
     cx, cy, bed from G (body axes, m), Manning's n; pan_cell (n_p, 2) the flat cell index
     (into the rooms' concatenated cells) that each panel's side a / b meets, −1 for none;
-    pan_nrm (n_p, 3) the unit normal of each panel into side a (body axes)."""
+    pan_nrm (n_p, 3) the unit normal of each panel into side a (body axes). Entry 19: the
+    flow panels of :func:`~shipstab_cli.flooding.flow.flow_panels`."""
     comp_verts, comp_faces, comp_vstart, comp_fstart = _simplify_compartments(
         np.asarray(comp_verts, dtype=np.float64), np.asarray(comp_faces, dtype=np.int64),
         np.asarray(comp_vstart, dtype=np.int64), np.asarray(comp_fstart, dtype=np.int64))
@@ -112,7 +113,10 @@ def make_flood(comp_verts, comp_faces, comp_vstart, comp_fstart, comp_mu, comp_v
             f(pan_cd, dtype=np.float64), f(pan_a, dtype=np.int64), f(pan_b, dtype=np.int64),
             np.array(levels0, dtype=np.float64), np.empty((nv, 3)), np.empty((4, 3)),
             np.empty(7), np.empty(7), np.zeros((nc, 3)), np.zeros((nc, 9)),
-            _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm))
+            _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm),
+            flow_panels(pan_pos, pan_area, pan_cd, pan_a, pan_b,
+                        -np.ones((np.shape(pan_area)[0], 2), dtype=np.int64)
+                        if pan_cell is None else pan_cell, nc))
 
 
 def _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm) -> tuple:
