@@ -78,6 +78,10 @@ def startup(case_file: str, kg: float, repeat: int, hs: float | None = None) -> 
     its run: the best of ``repeat``."""
     exe = Path(sys.executable).with_name("shipstab")
     sea = [] if hs is None else ["--hs", str(hs)]
+    # the package's bytecode up to date, as `make bench` leaves it (the Makefile's PYC target:
+    # with PYTHONDONTWRITEBYTECODE set, an edited module is compiled again at every start)
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(ROOT / "shipstab_cli")],
+                   check=True)
     best = float("inf")
     for _ in range(max(1, repeat)):
         t0 = time.perf_counter()
