@@ -35,10 +35,8 @@ def panel_flow(cd: float, area: float, z_p: float, h_out: float, h_in: float, g:
     return q if dh > 0.0 else -q
 
 
-
-
-
-def flow_panels(pan_pos, pan_area, pan_cd, pan_a, pan_b, pan_cell, n_c: int) -> tuple:
+def flow_panels(pan_pos: np.ndarray, pan_area: np.ndarray, pan_cd: np.ndarray,
+                pan_a: np.ndarray, pan_b: np.ndarray, pan_cell: np.ndarray, n_c: int) -> tuple:
     """The flow panels of :func:`openings_flow`: the opening panels with no shallow-water side
     (pan_cell (n_p, 2) −1 on both sides), in their order, as (pos_t (3, n_f) centres in body
     axes from G as rows, cda (n_f,) Cd·dA (m²), a (n_f,) the compartment index, bs (n_f,)
