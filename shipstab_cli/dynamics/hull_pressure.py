@@ -50,6 +50,7 @@ from ..waves.table import (
     _bracket,
     _interp_rows,
     _n_bins,
+    _row_bracket,
     _update_table,
     level_affine,
     level_bins,
@@ -341,11 +342,8 @@ def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, in
             j = int(x)
             w = x - j
         else:
-            # the row bracket, clamped to the table as :func:`_interp` does (without
-            # branches: x ≤ 0 gives j = 0, w = 0; x ≥ n_rows − 1 gives j = n_rows − 2, w = 1)
-            x = max(x, 0.0)
-            j = min(int(x), j_max)
-            w = min(x - j, 1.0)
+            # the row bracket, clamped to the table as :func:`_interp` does, without branches
+            j, w = _row_bracket(x, j_max)
         r0 = np.uint64(j * n_lc)
         w1 = 1.0 - w
         r1 = r0 + np.uint64(n_lc)

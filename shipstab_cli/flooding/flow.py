@@ -22,7 +22,7 @@ import numba as nb
 import numpy as np
 
 from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
-from ..waves.table import _EPS_Z
+from ..waves.table import _EPS_Z, _row_bracket
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
@@ -40,7 +40,7 @@ def flow_panels(pan_pos: np.ndarray, pan_area: np.ndarray, pan_cd: np.ndarray,
     """The flow panels of :func:`openings_flow`: the opening panels with no shallow-water side
     (pan_cell (n_p, 2) −1 on both sides), in their order, as (pos_t (3, n_f) centres in body
     axes from G as rows, cda (n_f,) Cd·dA (m²), a (n_f,) the compartment index, bs (n_f,)
-    the other side's slot (its compartment index, n_c for the sea), work (5, n_f) and
+    the other side's slot (its compartment index, n_c for the sea), work (4, n_f) and
     slots (3, n_c + 1) scratch); n_c the number of compartments."""
     pan_cell = np.asarray(pan_cell, dtype=np.int64).reshape(-1, 2)
     sel = np.nonzero((pan_cell[:, 0] < 0) & (pan_cell[:, 1] < 0))[0]
@@ -50,7 +50,7 @@ def flow_panels(pan_pos: np.ndarray, pan_area: np.ndarray, pan_cd: np.ndarray,
     return (np.ascontiguousarray(pos.T), np.ascontiguousarray(cda),
             np.ascontiguousarray(np.asarray(pan_a, dtype=np.int64)[sel]),
             np.ascontiguousarray(np.where(b < 0, n_c, b), dtype=np.int64),
-            np.zeros((5, sel.size)), np.zeros((3, n_c + 1)))
+            np.zeros((4, sel.size)), np.zeros((3, n_c + 1)))
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
@@ -110,25 +110,23 @@ def openings_flow(y, dy, base, g, cos_b, sin_b, rot, tab, s0, inv_ds, n_used, et
         ex = r00 * bx + r01 * by + r02 * bz + y0
         ey = r10 * bx + r11 * by + r12 * bz + y1
         xs[q] = (ex * cos_b + ey * sin_b - s0) * inv_ds
-    # the head: Δh = max(h_out, z_p) − max(h_in, z_p), h_out the sea's elevation or the
-    # other room's level; 0 above both levels (for the sea: above eta_max) and when stopped.
-    # The row bracket without branches: x ≤ 0 gives j = 0, f = 0 (tab[0]); x ≥ n − 1 gives
-    # j = n − 2, f = 1 (tab[n − 1]).
+    # the head: Δh = max(h_out, z_p) − max(h_in, z_p), h_out the sea's elevation (the row
+    # bracket clamped without branches) or the other room's level; 0 above both levels (for
+    # the sea: above eta_max) and when stopped
     tf = tab.reshape(tab.size)
     n_col = tab.shape[1]
     j_max = n_used - 2
     for q in range(n_f):
-        x = max(xs[q], 0.0)
-        j = min(int(x), j_max)
-        f = min(x - j, 1.0)
+        j, f = _row_bracket(xs[q], j_max)
         r0 = np.uint64(j * n_col)
         eta = tf[r0] * (1.0 - f) + tf[r0 + np.uint64(n_col)] * f
+        bs = pbs[q]
         a = np.uint64(pa[q])
-        b = np.uint64(pbs[q])
+        b = np.uint64(bs)
         zp = zs[q]
         h_in = lv[a]
         top = lv[b]
-        h_out = eta if b == n_c else top
+        h_out = eta if bs == n_c else top
         dh = max(h_out, zp) - max(h_in, zp)
         ok = ok_in[a] * ok_out[b] if dh > 0.0 else ok_out[a] * ok_in[b]
         dhs[q] = 0.0 if ((zp >= h_in) & (zp >= top)) | (ok == 0.0) else dh

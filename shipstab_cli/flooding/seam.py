@@ -105,6 +105,8 @@ def make_flood(comp_verts, comp_faces, comp_vstart, comp_fstart, comp_mu, comp_v
         np.asarray(comp_vstart, dtype=np.int64), np.asarray(comp_fstart, dtype=np.int64))
     nv = comp_verts.shape[0]
     nc = comp_mu.shape[0]
+    if pan_cell is None:  # no shallow-water room: no panel meets a cell
+        pan_cell = -np.ones((np.shape(pan_a)[0], 2), dtype=np.int64)
     f = np.ascontiguousarray
     return (f(comp_verts, dtype=np.float64), f(comp_faces, dtype=np.uint32),
             f(comp_vstart, dtype=np.int64), f(comp_fstart, dtype=np.int64),
@@ -114,9 +116,7 @@ def make_flood(comp_verts, comp_faces, comp_vstart, comp_fstart, comp_mu, comp_v
             np.array(levels0, dtype=np.float64), np.empty((nv, 3)), np.empty((4, 3)),
             np.empty(7), np.empty(7), np.zeros((nc, 3)), np.zeros((nc, 9)),
             _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm),
-            flow_panels(pan_pos, pan_area, pan_cd, pan_a, pan_b,
-                        -np.ones((np.shape(pan_area)[0], 2), dtype=np.int64)
-                        if pan_cell is None else pan_cell, nc))
+            flow_panels(pan_pos, pan_area, pan_cd, pan_a, pan_b, pan_cell, nc))
 
 
 def _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm) -> tuple:
@@ -146,8 +146,6 @@ def _make_layers(nc, pan_pos, pan_a, pan_b, comp_mu, layers, pan_cell, pan_nrm) 
     act = np.concatenate(acts) if acts else np.zeros(0, np.int8)
     geo = np.ascontiguousarray(np.concatenate(geos, axis=1)) if geos else np.zeros((3, 0))
     n_max = max((i[3] for i in ints), default=0)
-    if pan_cell is None:
-        pan_cell = -np.ones((n_p, 2), dtype=np.int64)
     if pan_nrm is None:
         pan_nrm = np.zeros((n_p, 3))
     return (room_model, np.array(ints, dtype=np.int64).reshape(n_sw, 4),

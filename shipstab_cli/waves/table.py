@@ -456,6 +456,17 @@ def _interp(tab: np.ndarray, s0: float, inv_ds: float, n: int, s: float, col: in
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
+def _row_bracket(x: float, j_max: int) -> tuple[int, float]:
+    """The row bracket (j, f) of x rows from row 0 (the value is row j · (1 − f) + row
+    j + 1 · f), clamped to the table as :func:`_interp_rows` clamps it, without branches:
+    x ≤ 0 gives j = 0, f = 0 (row 0); x ≥ j_max + 1 gives j = j_max, f = 1 (the last row);
+    j_max = n − 2 for n rows."""
+    x = max(x, 0.0)
+    j = min(int(x), j_max)
+    return j, min(x - j, 1.0)
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _interp_rows(tab: np.ndarray, n: int, x: float, col: int) -> float:
     """Linear interpolation of column ``col`` of the first ``n`` rows at x rows from row 0,
     clamped to the end rows."""
