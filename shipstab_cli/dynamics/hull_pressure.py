@@ -25,7 +25,10 @@ How the integration is kept cheap (issue 4):
   vectorised placement), the row bracket needs no clamping when the table holds every
   vertex's rows (always, unless a yaw beyond the table's ±20° allowance cuts it short), and
   each level bin carries its bracket's interpolation coefficients (:func:`level_affine`):
-  1–5 % less time per stage on the DTMB 5415, the same results to round-off.
+  1–5 % less time per stage on the DTMB 5415, the same results to round-off. The chain is
+  then cut into passes over the vertices (bracket, ζ, level, head: :func:`_pressure_loop`),
+  so that many vertices' steps overlap: ~30 % less time in the look-ups on the damaged
+  Ro-Ro, the same values bit for bit.
   With the vertices sorted by height and the faces by their lowest vertex (:func:`hull_order`),
   only the faces between the last wet and the first dry vertex index can be cut, so the cut
   scan looks at a narrow band of faces (:func:`face_span`) and the weighted sum stops after
@@ -256,8 +259,8 @@ def _hull_core(
     zabs: np.ndarray, xv: np.ndarray, j0: float, exact: bool,
     tab: np.ndarray, n_rows: int, eta_max: float,
     z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float, aligned: bool, inv_dz: np.ndarray,
-    lab: np.ndarray, rg: float, zeta: np.ndarray, pres: np.ndarray, poly: np.ndarray,
-    ppoly: np.ndarray, out: np.ndarray,
+    lab: np.ndarray, rg: float, zeta: np.ndarray, pres: np.ndarray, pidx: np.ndarray,
+    pwork: np.ndarray, poly: np.ndarray, ppoly: np.ndarray, out: np.ndarray,
 ) -> None:
     """Hydrostatic + Froude–Krylov force and moment about G in the frame of ``verts``.
 
@@ -268,7 +271,8 @@ def _hull_core(
     (C-contiguous, r < n_rows, max η ≤ eta_max) is at x = j0 + r. ``exact``: j0 is an integer
     and every vertex's bracket ⌊x⌋ − j0, ⌊x⌋ − j0 + 1 is a row of the table (then the look-up
     takes it as it is); otherwise it is clamped to the table as :func:`_interp` does.
-    zeta, pres (n_v,), poly (4, 3), ppoly (4,) scratch; out (6,) ← [F, M] in the frame of ``verts``.
+    zeta, pres (n_v,), pidx (2, n_v) int64, pwork (2, n_v), poly (4, 3), ppoly (4,) scratch;
+    out (6,) ← [F, M] in the frame of ``verts``.
 
     ζ = z − η(s) at each vertex (dry above eta_max: ζ is evaluated only if a cut triangle
     needs it); p = ρ g (η_d(s, ζ) − z) below the surface. All fully wetted triangles sum to
@@ -276,7 +280,8 @@ def _hull_core(
     corner terms replaced by the integral over its clipped polygon (:func:`_hull_cut`).
     """
     wet_hi, dry_lo = _hull_pressure(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin,
-                                    inv_bin, aligned, inv_dz, lab, rg, zeta, pres)
+                                    inv_bin, aligned, inv_dz, lab, rg, zeta, pres, pidx,
+                                    pwork)
     _hull_sum(pres, wvt, wet_hi + 1, out)
     _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows, zeta,
               pres, poly, ppoly, out)
@@ -287,34 +292,45 @@ def _hull_pressure(
     zabs: np.ndarray, xv: np.ndarray, j0: float, exact: bool, tab: np.ndarray, n_rows: int,
     eta_max: float, z_levels: np.ndarray, lbin: np.ndarray, inv_bin: float, aligned: bool,
     inv_dz: np.ndarray, lab: np.ndarray, rg: float, zeta: np.ndarray, pres: np.ndarray,
+    pidx: np.ndarray, pwork: np.ndarray,
 ) -> tuple[int, int]:
     """ζ (zeta, +inf where dry above eta_max) and pressure (pres, 0 where ζ ≥ 0) per vertex;
     returns the largest index of a vertex with ζ < 0 (−1 if none) and the smallest of one with
     ζ > 0 (n_v if none), the bounds of the cut scan (:func:`_hull_cut`).
 
     ``aligned``: :func:`_aligned` of the levels (then the bin gives the bracket directly);
-    ``exact``: the row brackets lie in the table (:func:`_hull_core`).
+    ``exact``: the row brackets lie in the table (:func:`_hull_core`); pidx (2, n_v) int64,
+    pwork (2, n_v) scratch.
     The loop is compiled once for each pair of values (fewer live registers and instructions
     in the loop). At least two levels.
     """
     if exact:
         if aligned:
             return _pressure_loop(zabs, xv, j0, True, tab, n_rows, eta_max, z_levels, lbin,
-                                  inv_bin, True, inv_dz, lab, rg, zeta, pres)
+                                  inv_bin, True, inv_dz, lab, rg, zeta, pres, pidx, pwork)
         return _pressure_loop(zabs, xv, j0, True, tab, n_rows, eta_max, z_levels, lbin, inv_bin,
-                              False, inv_dz, lab, rg, zeta, pres)
+                              False, inv_dz, lab, rg, zeta, pres, pidx, pwork)
     if aligned:
         return _pressure_loop(zabs, xv, j0, False, tab, n_rows, eta_max, z_levels, lbin, inv_bin,
-                              True, inv_dz, lab, rg, zeta, pres)
+                              True, inv_dz, lab, rg, zeta, pres, pidx, pwork)
     return _pressure_loop(zabs, xv, j0, False, tab, n_rows, eta_max, z_levels, lbin, inv_bin,
-                          False, inv_dz, lab, rg, zeta, pres)
+                          False, inv_dz, lab, rg, zeta, pres, pidx, pwork)
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, inv_bin, aligned,
-                   inv_dz, lab, rg, zeta, pres):
-    """The loop of :func:`_hull_pressure` (``exact``, ``aligned`` constants where it is
-    inlined).
+                   inv_dz, lab, rg, zeta, pres, pidx, pwork):
+    """The loops of :func:`_hull_pressure` (``exact``, ``aligned`` constants where it is
+    inlined), over the vertices up to the last one below eta_max (the rest are dry).
+
+    In passes over the vertices, each with a short chain of dependent steps, instead of one
+    loop with the whole chain (position → row → η → ζ → level bracket → head) per vertex:
+    the loop's time was that chain's latency, the out-of-order window holding only a few
+    vertices' chains; in passes the vertices' steps overlap (the bracket passes vectorise).
+    Per vertex the same operations in the same order, so the same values bit for bit
+    (~30 % less time per call on the damaged Ro-Ro's 3771 vertices, 2026-12-21). Between the
+    passes: the row offset and the head's level offset in pidx (2, n_v) int64, the row
+    fraction and the level fraction in pwork (2, n_v).
 
     Computed indices are cast to unsigned (numba then skips the negative-index wrap-around,
     a large part of the instructions here); they are non-negative by construction.
@@ -328,45 +344,65 @@ def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, in
     n_bins = lbin.shape[0] - 1
     n_v = zabs.shape[0]
     j_max = n_rows - 2
-    wet_hi = -1
-    dry_lo = n_v
-    for v in range(n_v):
-        z = zabs[v]
-        if z > lim:
-            zeta[v] = np.inf
-            pres[v] = 0.0
-            dry_lo = min(dry_lo, v)
-            continue
+    roff, loff = pidx[0], pidx[1]
+    wrow, flev = pwork[0], pwork[1]
+    n = n_v  # past the last vertex below eta_max all are dry: no look-ups
+    while n > 0 and zabs[n - 1] > lim:
+        n -= 1
+    for v in range(n, n_v):
+        zeta[v] = np.inf
+        pres[v] = 0.0
+    # the row bracket of each vertex
+    for v in range(n):
         x = xv[v] - j0
-        if exact:  # 0 ≤ x < n_rows − 1: the bracket as it is (fewer steps on the critical path)
+        if exact:  # 0 ≤ x < n_rows − 1: the bracket as it is
             j = int(x)
             w = x - j
         else:
-            # the row bracket, clamped to the table as :func:`_interp` does, without branches
+            # clamped to the table as :func:`_interp` does, without branches
             j, w = _row_bracket(x, j_max)
-        r0 = np.uint64(j * n_lc)
-        w1 = 1.0 - w
-        r1 = r0 + np.uint64(n_lc)
-        ze = z - (tf[r0] * w1 + tf[r1] * w)
-        zeta[v] = ze
-        # Branch-free below here (the wet/dry pattern along the mesh is not predictable): the
-        # head at z′ = ζ clamped to the levels (beyond them the end level's value, f = 0 or 1
-        # exactly), evaluated for the dry vertices too and discarded.
-        zc = min(max(ze, z_bot), z_top)
-        if aligned:  # the bin is the bracket (a bin one off by rounding: f clamps to 0 or 1)
-            bu = np.uint64(min(int((z_top - zc) * inv_bin), n_bins))
+        wrow[v] = w
+        roff[v] = j * n_lc
+    # ζ = z − η(s)
+    for v in range(n):
+        r0 = np.uint64(roff[v])
+        w = wrow[v]
+        zeta[v] = zabs[v] - (tf[r0] * (1.0 - w) + tf[r0 + np.uint64(n_lc)] * w)
+    # the head's level bracket at z′ = ζ clamped to the levels (beyond them the end level's
+    # value, f = 0 or 1 exactly), for the dry vertices too (discarded)
+    if aligned:  # the bin is the bracket (a bin one off by rounding: f clamps to 0 or 1)
+        for v in range(n):
+            zc = min(max(zeta[v], z_bot), z_top)
+            loff[v] = min(int((z_top - zc) * inv_bin), n_bins)
+    for v in range(n):
+        zc = min(max(zeta[v], z_bot), z_top)
+        if aligned:
+            bu = np.uint64(loff[v])
             l = lbin[bu]
-            # f = (z_l − ζ)/(z_l − z_l+1) from the bin's own coefficients (one load fewer
-            # on the loop's critical path than through l)
-            f = min(max(lab[bu, 0] - zc * lab[bu, 1], 0.0), 1.0)
+            # f = (z_l − ζ)/(z_l − z_l+1) from the bin's own coefficients
+            flev[v] = min(max(lab[bu, 0] - zc * lab[bu, 1], 0.0), 1.0)
         else:
             l = _bracket(zc, z_levels, lbin, inv_bin)
-            f = min(max((z_levels[np.uint64(l)] - zc) * inv_dz[np.uint64(l)], 0.0), 1.0)
-        c1 = np.uint64(1 + l)
-        c2 = np.uint64(2 + l)
+            flev[v] = min(max((z_levels[np.uint64(l)] - zc) * inv_dz[np.uint64(l)], 0.0), 1.0)
+        loff[v] = roff[v] + 1 + l
+    # the head, the pressure and the bounds of the cut scan
+    wet_hi = -1
+    dry_lo = n
+    for v in range(n):
+        r0 = np.uint64(roff[v])
+        r1 = r0 + np.uint64(n_lc)
+        c1 = np.uint64(loff[v]) - r0
+        c2 = c1 + np.uint64(1)
+        w = wrow[v]
+        w1 = 1.0 - w
+        f = flev[v]
+        z = zabs[v]
+        ze = zeta[v]
         hd = (1.0 - f) * (tf[r0 + c1] * w1 + tf[r1 + c1] * w) + f * (
             tf[r0 + c2] * w1 + tf[r1 + c2] * w)
+        # (above eta_max ζ > _EPS_Z > 0: dry, and its ζ is taken as +inf like the rest's)
         pres[v] = rg * (hd - z) if ze < 0.0 else 0.0
+        zeta[v] = np.inf if z > lim else ze
         wet_hi = v if ze < 0.0 else wet_hi
         dry_lo = v if (ze > 0.0 and v < dry_lo) else dry_lo
     return wet_hi, dry_lo
@@ -618,7 +654,8 @@ def hull_forces(
     _hull_core(work_e, faces.astype(np.uint32), span, wf, wv, zabs, xv, 0.0, False,
                np.ascontiguousarray(table), n_used, eta_max, z_levels, lbin, inv_bin,
                _aligned(z_levels, inv_bin), inv_dz, level_affine(z_levels, lbin, inv_dz),
-               rho * g, work_z, work_p, poly, ppoly, out)
+               rho * g, work_z, work_p, np.empty((2, n_v), dtype=np.int64), np.empty((2, n_v)),
+               poly, ppoly, out)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -629,7 +666,8 @@ def _hydro(t, y, par, verts_b, omega, k, phase, depth_amp_t, z_levels, work) -> 
     """
     misc, hw, tw = work
     rot, fh, fb, nu_dot, amat, f6, _, _ = misc
-    faces, wv, zabs, xv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf, lab, verts_t = hw
+    (faces, wv, zabs, xv, zeta, pres, poly, ppoly, lbin, inv_dz, wpar, span, wf, lab, verts_t,
+     pidx, pwork) = hw
     rho, g = par[P_RHO], par[P_G]
     cos_b, sin_b, ds = par[P_COSB], par[P_SINB], par[P_DS]
     rotation_matrix(y[3], y[4], y[5], rot)
@@ -646,7 +684,7 @@ def _hydro(t, y, par, verts_b, omega, k, phase, depth_amp_t, z_levels, work) -> 
     exact = math.floor(xmin) >= j0 and math.floor(xmax) + 1 <= j0 + n_rows - 1
     _hull_core(verts_b, faces, span, wf, wv, zabs, xv, float(j0), exact, tw[0][slot], n_rows,
                tw[1][slot, 1], z_levels, lbin, inv_bin,
-               wpar[1] != 0.0, inv_dz, lab, rho * g, zeta, pres, poly, ppoly, f6)
+               wpar[1] != 0.0, inv_dz, lab, rho * g, zeta, pres, pidx, pwork, poly, ppoly, f6)
     # body → earth axes
     for a in range(3):
         fh[a] = rot[a, 0] * f6[0] + rot[a, 1] * f6[1] + rot[a, 2] * f6[2]

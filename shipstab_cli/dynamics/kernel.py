@@ -130,7 +130,8 @@ def make_sim_work(verts_b: np.ndarray, faces: np.ndarray, n_s: int, k: np.ndarra
     face_weights(verts_b, faces, wf)
     hw = (faces.astype(np.uint32), wv, np.empty(n_v), np.empty(n_v), np.empty(n_v), np.empty(n_v),
           np.empty((4, 3)), np.empty(4), lbin, inv_dz, wpar, span, wf,
-          level_affine(z_levels, lbin, inv_dz), np.ascontiguousarray(verts_b.T))
+          level_affine(z_levels, lbin, inv_dz), np.ascontiguousarray(verts_b.T),
+          np.zeros((2, n_v), dtype=np.int64), np.zeros((2, n_v)))
     dc = np.empty(max(n_c, 1))
     dsn = np.empty(max(n_c, 1))
     _phasor_steps(k, ds, dc, dsn)
