@@ -383,6 +383,8 @@ def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed
     except HydrostaticsError as exc:
         click.echo(f"{case_file}: no equilibrium at KG {kg:g} m: {exc}", err=True)
         sys.exit(1)
+    for w in res.warnings:
+        click.echo(f"warning: {w}", err=True)
     sim = case.simulation
     meta = {"shipstab_version": __version__, "case_sha256": case.sha256,
             "settings": json.dumps({k: v for k, v in row.items() if k != "wall_s"}),

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from shipstab_cli.dynamics.model import RigidBody, Settings, Waves, run
-from shipstab_cli.dynamics.simulate import radiation_from_database
+from shipstab_cli.dynamics.simulate import radiation_from_database, radiation_warnings
 from shipstab_cli.geometry.boxes import box_mesh
 from shipstab_cli.hydrodynamics.bem import wetted_mesh
 from shipstab_cli.hydrodynamics.database import get_database
@@ -38,6 +38,22 @@ def barge(tmp_path_factory):
     rad, report = radiation_from_database(db)
     body = RigidBody(mesh.vertices, mesh.faces, g, MASS, (KXX, 25.0, 25.0))
     return body, pose, cond, db, rad, report
+
+
+def test_pairs_left_out_of_the_memory_are_named_in_a_warning(barge):
+    """At a 0.4-s step the memory poles' bound (RK4_MEMORY_RADIUS / dt = 5 rad/s) leaves the
+    barge's sway–roll retardation fit above its tolerance (L2 0.025 > 0.02, measured), so the
+    pair is left out of the memory: one warning names it (both orders share one fit) and the
+    bound; at the default step every pair is fitted and nothing is said."""
+    _, _, _, db, _, report = barge
+    assert radiation_warnings(report) == []
+    rad, rep = radiation_from_database(db, 0.4)
+    w = radiation_warnings(rep)
+    assert len(w) == 1 and "Sway-Roll" in w[0] and "5 rad/s" in w[0], w
+    # no state of the memory maps a sway velocity to a roll moment, or roll to sway
+    sway_in, roll_in = rad.b[:, 1] != 0.0, rad.b[:, 3] != 0.0
+    assert not np.any(rad.c[3, sway_in]) and not np.any(rad.c[1, roll_in])
+    assert np.any(rad.c[3, roll_in]) and np.any(rad.c[1, sway_in])  # roll–roll, sway–sway kept
 
 
 def crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:

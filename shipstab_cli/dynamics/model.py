@@ -140,6 +140,9 @@ class RunResult:
     info: dict | None = None
     """The run's model constants (``Prepared.info`` of :mod:`.simulate`: roll damping and
     heading lines), set by ``run_case``; ``simulate --json`` prints them under ``"model"``."""
+    warnings: list[str] = field(default_factory=list)
+    """``Prepared.warnings`` of the run's loading condition, set by ``run_case``
+    (``shipstab simulate`` prints them)."""
 
     @property
     def time_to_capsize_s(self) -> float:

@@ -72,6 +72,8 @@ class Prepared:
     """The run's model constants as ``simulate --json`` reports them under ``"model"``:
     ``roll_damping`` (method, b1, b2, the Ikeda hull and its sources) and ``heading_lines``
     (per mode: period, stiffness, damping, fraction of critical)."""
+    warnings: list[str] = field(default_factory=list)
+    """What the run's user should know of the model built (:func:`radiation_warnings`)."""
 
 
 def _radiation_cache_path(db, time_step: float | None):
@@ -146,6 +148,31 @@ def radiation_from_database(db, time_step: float | None = DEFAULT_TIME_STEP
         b[s, rm.ss_in[s]] = rm.ss_b[s]
         c[rm.ss_out[s], s] = rm.ss_c[s]
     return Radiation(np.array(rm.a_inf), np.ascontiguousarray(rm.ss_a), b, c), rm.fit_report()
+
+
+def radiation_warnings(report: dict) -> list[str]:
+    """One sentence per radiation pair that :func:`radiation_from_database` left out of the
+    memory (its best state-space fit above the time-domain tolerance, the report's
+    ``"convolution"`` flag), for the run's warnings: without it the run has that pair's A∞ but
+    none of its wave damping, a change of the physics no result column shows. ``report`` is
+    the fit report (``Prepared.radiation_report``); the pair (i, j) and (j, i) share one fit
+    and one sentence."""
+    out: list[str] = []
+    seen: set[frozenset[str]] = set()
+    rate = report.get("max_rate_rad_s")
+    for name, pair in report.get("pairs", {}).items():
+        key = frozenset(name.split(","))
+        if not pair.get("convolution") or key in seen:
+            continue
+        seen.add(key)
+        bound = (f", its poles bounded at {rate:g} rad/s by the time step (RK4_MEMORY_RADIUS "
+                 "/ simulation.time_step: a shorter step allows faster ones)") if rate else ""
+        out.append(f"radiation: the {name.replace(',', '-')} retardation function is left out "
+                   f"of the memory (its best state-space fit misses the tolerance: L2 error "
+                   f"{pair.get('l2_time', float('nan')):.4f} > "
+                   f"{report.get('tol_l2_time', float('nan')):g}{bound}); the run has its "
+                   "added mass at infinite frequency but none of its wave damping")
+    return out
 
 
 def hydro_mesh(case, ship: Ship):
@@ -276,7 +303,8 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
             "heading_lines": heading_line_coefficients(mass, body.inertia()[2, 2],
                                                        rad.added_mass_inf, settings)}
     return Prepared(body, (pose.z_g, pose.phi, pose.theta), gm, gm_d, rad, db, settings, report,
-                    flooding, heel0, static, damage, static_heel, info)
+                    flooding, heel0, static, damage, static_heel, info,
+                    radiation_warnings(report))
 
 
 def _fall_side(ship: Ship, pose) -> float:
@@ -457,6 +485,7 @@ def run_case(case, ship: Ship, kg: float, *, hs: float | None = None, tp: float 
                   flooding=prep.flooding, deck_snapshots=deck_snapshots)
     wall = time.perf_counter() - t0
     res.info = prep.info
+    res.warnings = list(prep.warnings)
     max_roll = res.max_abs_roll_deg if prep.static else motion_max_abs_roll(
         res.series, s.ramp, res.max_abs_roll_deg)
     water = sum((v for k, v in res.series.items()

@@ -172,6 +172,8 @@ def run_batch(spec: WorkerSpec, batch: Batch) -> BatchResult:
         if prepared is None:
             result.warnings.append(f"{who}KG {batch.kg:g} m: cannot prepare the loading "
                                    f"condition ({error}); its runs are reported as diverged")
+        else:
+            result.warnings += [f"{who}KG {batch.kg:g} m: {w}" for w in prepared.warnings]
         for task in batch.tasks:
             if prepared is None:
                 result.rows.append(_diverged_row(state, task))
