@@ -2,9 +2,9 @@
 
 One 1800 s realisation each, 120-component JONSWAP (the case's seaway), the case's own models
 (radiation from the Capytaine database, floodwater models, roll damping), the case's time
-step (both examples 0.2 s since 2026-12-20; the default 0.1 s), one core, after compilation
-and with the hydrodynamic databases in the cache (the first solve is timed separately by
-``bench/bench_res14.py --fresh``):
+step (the Ro-Ro 0.25 s since 2026-12-21, the 5415 0.2 s since 2026-12-20; the default
+0.1 s), one core, after compilation and with the hydrodynamic databases in the cache (the
+first solve is timed separately by ``bench/bench_res14.py --fresh``):
 
 * intact DTMB 5415 with Capytaine radiation (``cases/dtmb5415.yaml`` without its openings);
 * damaged DTMB 5415 (``cases/dtmb5415.yaml``: two rooms quasi-static);

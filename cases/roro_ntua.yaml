@@ -72,9 +72,9 @@ hydrodynamics:
 simulation:
   start: damaged-equilibrium
   duration: 1800
-  time_step: 0.2              # s (Runge–Kutta–Nyström). Twice the default 0.1 s, verified for this
-                              # ship: tests/test_roro_time_step.py (against 0.025 s) and the res14
-                              # matrix at 0.1 and 0.2 s (279 of 280 outcomes equal; README)
+  time_step: 0.25             # s (Runge–Kutta–Nyström). 2.5 times the default 0.1 s, verified for
+                              # this ship: tests/test_roro_time_step.py (against 0.025 s) and the
+                              # res14 matrix at 0.1, 0.2 and 0.25 s (README). 0.3 s fails the test.
   ramp: 30
   realisations: 10
   capsize: {roll: 30, mean_heel: 20, mean_heel_window: 180}

@@ -40,7 +40,12 @@ import numpy as np
 import pytest
 
 from shipstab_cli.api import _ship, load_case
-from shipstab_cli.dynamics.simulate import _heading, hydro_mesh
+from shipstab_cli.dynamics.simulate import (
+    _heading,
+    hydro_mesh,
+    radiation_from_database,
+    radiation_warnings,
+)
 from shipstab_cli.geometry.boxes import box_mesh
 from shipstab_cli.hydrodynamics.bem import mirror_symmetric, run_capytaine, wetted_mesh
 from shipstab_cli.hydrodynamics.database import (
@@ -49,6 +54,8 @@ from shipstab_cli.hydrodynamics.database import (
     cache_key,
     database_for_ship,
     interpolated,
+    non_passive_frequencies,
+    without_frequencies,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -113,6 +120,12 @@ def test_roro_first_solve_matches_the_earlier_database(tmp_path):
     print("\n[bem] Ro-Ro default path against the earlier database, largest relative "
           "difference: " + ", ".join(f"{k} {100 * v:.2f} %" for k, v in worst.items()))
     assert max(worst.values()) <= TOL, worst
+    # its radiation memory at the case's own step keeps every pair (at 0.25 s the roll–roll
+    # fit needs 18 states: with at most 16 it was left out, README)
+    bad = non_passive_frequencies(db)
+    rad, report = radiation_from_database(without_frequencies(db, bad) if bad.any() else db,
+                                          case.simulation.time_step)
+    assert report["method"] == "state-space" and radiation_warnings(report) == []
 
 
 # -- the pieces ------------------------------------------------------------------------------

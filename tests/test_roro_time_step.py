@@ -1,23 +1,28 @@
-"""The Ro-Ro example's own time step (``cases/roro_ntua.yaml``: 0.2 s, twice the default).
+"""The Ro-Ro example's own time step (``cases/roro_ntua.yaml``: 0.25 s since 2026-12-21, 0.2 s
+before; the default 0.1 s).
 
 The damaged Ro-Ro (engine rooms open to the sea, shallow-water vehicle deck) is run at its
 case step and at 0.025 s from the same start (the damaged equilibrium plus 1° toward the
-damage, KG 6.5 m) and compared at every common 0.2-s sample:
+damage, KG 6.5 m) and compared at every sample both record (every 0.5 s at 0.25 s, every
+0.2 s at 0.2 s):
 
 * calm water, 200 s (the rooms settle, the ship rolls back upright): roll within 1e-4 of its
-  range and each room's water within 1e-4 of its mass (measured 1.4e-5 and 4.8e-5);
+  range and each room's water within 1e-4 of its mass (measured 3.5e-5 and 6.6e-5; at 0.2 s
+  1.4e-5 and 4.8e-5);
 * a regular beam wave H 2.5 m, T 7.5 s, 300 s (roll ±23°, 390 t on the vehicle deck): roll,
-  heave and sway within 2.5 % of their range (measured 2.0 %, 1.2 %, 1.5 %; the default
-  0.1 s step gives 1.3 %, 1.1 %, 1.4 %), and each room's water within 3 % of its largest mass
-  (measured: vehicle deck 2.5 %, engine rooms 0.2 %; at 0.1 s 1.8 % and 0.2 %). The deck
-  water's error hardly falls from 0.2 to 0.1 s: the deck's own CFL sub-steps do not shrink
-  with the ship's step.
+  heave and sway within 2.5 % of their range (measured 2.1 %, 1.3 %, 1.6 %; at 0.2 s 2.0 %,
+  1.2 %, 1.5 %, at the default 0.1 s 1.3 %, 1.1 %, 1.4 %), and each room's water within 3 %
+  of its largest mass (measured: vehicle deck 2.4 %, engine rooms 0.2 %; at 0.2 s 2.5 % and
+  0.2 %, at 0.1 s 1.8 % and 0.2 %). The deck water's error hardly falls with the step: the
+  deck's own CFL sub-steps do not shrink with the ship's. 0.3 s gives 2.6 % in roll, beyond
+  the 2.5 %.
 
 Radiation is off here (the case's Capytaine database costs a minute of CPU): the memory
-model's step dependence is tested on the barge (tests/test_dynamics_radiation.py), and the
-Ro-Ro with its radiation at 0.2 s against 0.1 s over the whole res14 matrix (280 runs, the
-same seas) gave 279 equal outcomes and no cell whose p(capsize) differs (exact McNemar, Holm
-5 %; README, "What users run").
+model's step dependence is tested on the barge (tests/test_dynamics_radiation.py), the Ro-Ro's
+memory at its step keeps every pair (tests/test_bem_speed_accuracy.py), and the Ro-Ro with its
+radiation over the whole res14 matrix (280 runs, the same seas) gave, at 0.2 s against 0.1 s,
+279 equal outcomes, at 0.25 s against 0.2 s 279 and against 0.1 s 278, and no cell whose
+p(capsize) differs in any (exact McNemar, Holm 5 %; README).
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ KG = 6.5
 
 @pytest.fixture(scope="module")
 def roro():
-    return example_without_radiation("roro_ntua.yaml", 0.2)
+    return example_without_radiation("roro_ntua.yaml", 0.25)
 
 
 def test_calm_water_at_the_case_step(roro):

@@ -23,22 +23,26 @@ def example_without_radiation(name: str, step: float):
 
 
 def series(case, kg: float, dt: float, **kw):
-    """The time series of ``simulate(case, kg, **kw)`` at step ``dt`` (s), at its 0.2-s
-    samples; the run must survive."""
+    """The time series of ``simulate(case, kg, **kw)`` at step ``dt`` (s), as recorded (10 Hz,
+    or every step if longer); the run must survive."""
     c = case.model_copy(update={"simulation": case.simulation.model_copy(
         update={"time_step": dt})})
     row, s = simulate(c, kg, **kw)
     assert row["outcome"] == "survive"
-    keep = np.isclose(np.mod(s["t_s"].to_numpy() + 1e-9, 0.2), 0.0, atol=1e-6)
-    return s[keep].reset_index(drop=True)
+    return s
 
 
 def errors(case, kg: float, **kw) -> dict[str, tuple[float, float]]:
     """{column: (max |case step − 0.025 s|, scale)} over roll, heave (z_m), sway (y_m) and each
-    room's water: scale the range of a motion, the largest mass of a room's water."""
+    room's water, at the samples both runs recorded (every 0.2 s for a 0.2-s step, 0.5 s for
+    0.25 s): scale the range of a motion, the largest mass of a room's water."""
     a = series(case, kg, case.simulation.time_step, **kw)
     ref = series(case, kg, 0.025, **kw)
+    ta, tr = np.round(a["t_s"].to_numpy(), 6), np.round(ref["t_s"].to_numpy(), 6)
+    a = a[np.isin(ta, tr)].reset_index(drop=True)
+    ref = ref[np.isin(tr, ta)].reset_index(drop=True)
     assert np.allclose(a["t_s"], ref["t_s"])
+    assert len(a) >= float(ref["t_s"].iloc[-1]) / 0.5  # at least every 0.5 s
     out = {}
     for key in ref.columns:
         if key in ("roll_deg", "z_m", "y_m") or (key.startswith("water_")

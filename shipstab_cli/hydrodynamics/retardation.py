@@ -513,7 +513,7 @@ def build_radiation_model(
     db,
     t_max: float = DEFAULT_T_MAX,
     dt: float = DEFAULT_DT,
-    max_order: int = 16,
+    max_order: int = 20,
     tol: float = 0.02,
     coupling_tol: float = 0.05,
     tail: str = "power",
