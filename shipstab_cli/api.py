@@ -202,8 +202,14 @@ def json_output(row: dict[str, Any], result: Any) -> dict[str, Any]:
     ``b44_linear_Nms``, ``b44_quadratic_Nms2``, ``omega_roll_rad_s`` and for Ikeda the
     ``ikeda_hull`` with the source of each parameter) and ``heading_lines`` (per mode
     ``surge``/``sway``/``yaw``: ``period_s``, ``stiffness`` N/m or N m/rad, ``damping`` N s/m
-    or N m s/rad, ``fraction_of_critical``, ``settling_time_s``)."""
-    return {**json_row(row), "model": _json_safe(getattr(result, "info", None) or {})}
+    or N m s/rad, ``fraction_of_critical``, ``settling_time_s``) and, when there are any,
+    ``warnings``: what the run's user should know of the model built (a radiation pair left
+    out of the memory: :func:`~shipstab_cli.dynamics.simulate.radiation_warnings`; the CLI
+    prints them on stderr too)."""
+    model = dict(getattr(result, "info", None) or {})
+    if getattr(result, "warnings", None):
+        model["warnings"] = list(result.warnings)
+    return {**json_row(row), "model": _json_safe(model)}
 
 
 def simulate(case: Case | str | os.PathLike[str], kg: float, hs: float | None = None,

@@ -54,6 +54,13 @@ def test_pairs_left_out_of_the_memory_are_named_in_a_warning(barge):
     sway_in, roll_in = rad.b[:, 1] != 0.0, rad.b[:, 3] != 0.0
     assert not np.any(rad.c[3, sway_in]) and not np.any(rad.c[1, roll_in])
     assert np.any(rad.c[3, roll_in]) and np.any(rad.c[1, sway_in])  # roll–roll, sway–sway kept
+    # what `simulate --json` and api.simulate return: the warnings under "model", if any
+    from types import SimpleNamespace
+
+    from shipstab_cli.api import json_output
+    assert json_output({}, SimpleNamespace(info={"x": 1}, warnings=w))["model"] == {
+        "x": 1, "warnings": w}
+    assert json_output({}, SimpleNamespace(info={"x": 1}, warnings=[]))["model"] == {"x": 1}
 
 
 def crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:
