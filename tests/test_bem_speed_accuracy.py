@@ -43,7 +43,7 @@ from shipstab_cli.api import _ship, load_case
 from shipstab_cli.dynamics.simulate import (
     _heading,
     hydro_mesh,
-    radiation_from_database,
+    passive_radiation,
     radiation_warnings,
 )
 from shipstab_cli.geometry.boxes import box_mesh
@@ -54,8 +54,6 @@ from shipstab_cli.hydrodynamics.database import (
     cache_key,
     database_for_ship,
     interpolated,
-    non_passive_frequencies,
-    without_frequencies,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -122,9 +120,7 @@ def test_roro_first_solve_matches_the_earlier_database(tmp_path):
     assert max(worst.values()) <= TOL, worst
     # its radiation memory at the case's own step keeps every pair (at 0.25 s the roll–roll
     # fit needs 18 states: with at most 16 it was left out, README)
-    bad = non_passive_frequencies(db)
-    rad, report = radiation_from_database(without_frequencies(db, bad) if bad.any() else db,
-                                          case.simulation.time_step)
+    _, _, report = passive_radiation(db, case.simulation.time_step, use_cache=False)
     assert report["method"] == "state-space" and radiation_warnings(report) == []
 
 

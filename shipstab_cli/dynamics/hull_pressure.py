@@ -370,7 +370,8 @@ def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, in
         zeta[v] = zabs[v] - (tf[r0] * (1.0 - w) + tf[r0 + np.uint64(n_lc)] * w)
     # the head's level bracket at z′ = ζ clamped to the levels (beyond them the end level's
     # value, f = 0 or 1 exactly), for the dry vertices too (discarded)
-    if aligned:  # the bin is the bracket (a bin one off by rounding: f clamps to 0 or 1)
+    if aligned:  # the bin is the bracket (a bin one off by rounding: f clamps to 0 or 1);
+        # loff holds each vertex's bin until the next pass replaces it by the level offset
         for v in range(n):
             zc = min(max(zeta[v], z_bot), z_top)
             loff[v] = min(int((z_top - zc) * inv_bin), n_bins)

@@ -150,6 +150,23 @@ def radiation_from_database(db, time_step: float | None = DEFAULT_TIME_STEP
     return Radiation(np.array(rm.a_inf), np.ascontiguousarray(rm.ss_a), b, c), rm.fit_report()
 
 
+def passive_radiation(db, time_step: float | None, use_cache: bool = True) -> tuple:
+    """(db, radiation, report) of a :class:`HydroDatabase` as a run takes it: without the
+    frequencies whose damping is not passive (irregular frequencies; logged, their ω in the
+    report's ``dropped_omega``), then :func:`cached_radiation` at ``time_step`` (s)."""
+    from ..hydrodynamics.database import non_passive_frequencies, without_frequencies
+
+    bad = non_passive_frequencies(db)
+    if bad.any():
+        LOG.info("hydrodynamic database: dropped %d frequencies with non-passive "
+                 "damping (irregular frequencies?): %s rad/s", int(bad.sum()),
+                 ", ".join(f"{w:.3f}" for w in db.omega[bad]))
+        db = without_frequencies(db, bad)
+    rad, report = cached_radiation(db, time_step, use_cache=use_cache)
+    report["dropped_omega"] = db.meta.get("dropped_omega", [])
+    return db, rad, report
+
+
 def radiation_warnings(report: dict) -> list[str]:
     """One sentence per radiation pair that :func:`radiation_from_database` left out of the
     memory (its best state-space fit above the time-domain tolerance, the report's
@@ -239,12 +256,7 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
     if hd.radiation == "none" or static:
         rad = Radiation()
     else:
-        from ..hydrodynamics.database import (
-            HydroDatabase,
-            database_for_ship,
-            non_passive_frequencies,
-            without_frequencies,
-        )
+        from ..hydrodynamics.database import HydroDatabase, database_for_ship
 
         if hd.radiation == "capytaine":
             db = database_for_ship(ship, kg, damaged=damaged_start,
@@ -254,14 +266,7 @@ def prepare(case, ship: Ship, kg: float, *, use_cache: bool = True, progress: bo
                                    depth=case.environment.water_depth, progress=progress)
         else:
             db = HydroDatabase.load_netcdf(hd.radiation.file)
-        bad = non_passive_frequencies(db)
-        if bad.any():
-            LOG.info("hydrodynamic database: dropped %d frequencies with non-passive "
-                        "damping (irregular frequencies?): %s rad/s", int(bad.sum()),
-                        ", ".join(f"{w:.3f}" for w in db.omega[bad]))
-            db = without_frequencies(db, bad)
-        rad, report = cached_radiation(db, case.simulation.time_step, use_cache=use_cache)
-        report["dropped_omega"] = db.meta.get("dropped_omega", [])
+        db, rad, report = passive_radiation(db, case.simulation.time_step, use_cache=use_cache)
     # Roll stiffness of the starting condition (damaged GM for a damaged start) sets the
     # critical damping; for GM ≤ 0 its magnitude (GM = 0: 1 cm) keeps the damping defined.
     i44 = mass * ship.radii_of_gyration[0] ** 2 + rad.added_mass_inf[3, 3]
