@@ -182,7 +182,13 @@ def _qdd(y, dy, rot, cf, sf, ct, qdd) -> None:
 
 
 
-@nb.njit(cache=True, error_model="numpy")
+# Compiled without numba's reference counting (``_nrt=False``, numba's own option, inherited
+# by every function this one calls that is compiled for it): a stage takes ~90 arrays in nested
+# tuples, and counting a reference to each as it is unpacked, sliced and passed on cost ~500
+# atomic increments and decrements per call (~6 % of a damaged run). Nothing below allocates
+# (numba refuses to compile an allocation without it) or returns an array (a test walks the
+# compiled call tree), so every array lives in the caller, :func:`~.kernel.simulate`.
+@nb.njit(cache=True, error_model="numpy", _nrt=False)
 def _rhs(
     t, y, dy, par, verts_b, m0, inertia, omega, k, phase, depth_amp_t, z_levels,
     diff_re, diff_im, mem, flood, work, has_diff, qdd, reuse, advance, dprev,

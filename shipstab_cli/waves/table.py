@@ -58,6 +58,25 @@ def _exact_phasor(t: float, s_start: float, omega: np.ndarray, k: np.ndarray,
         svec[i] = math.sin(th)
 
 
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def _load_phasor(ph: np.ndarray, s: int, cvec: np.ndarray, svec: np.ndarray) -> None:
+    """(cvec, svec) ← (ph[s, 0], ph[s, 1]) for ph (2, 2, n_c), element by element: a slice
+    assignment between two arrays may copy through a temporary, an allocation, which the
+    time loop's stages cannot make (they run without numba's reference counting,
+    :func:`~shipstab_cli.dynamics.motion._rhs`)."""
+    for i in range(cvec.shape[0]):
+        cvec[i] = ph[s, 0, i]
+        svec[i] = ph[s, 1, i]
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def _store_phasor(cvec: np.ndarray, svec: np.ndarray, ph: np.ndarray, s: int) -> None:
+    """(ph[s, 0], ph[s, 1]) ← (cvec, svec), element by element (as :func:`_load_phasor`)."""
+    for i in range(cvec.shape[0]):
+        ph[s, 0, i] = cvec[i]
+        ph[s, 1, i] = svec[i]
+
+
 @nb.njit(cache=True, error_model="numpy")
 def _recur(n_rows: int, dc: np.ndarray, dsn: np.ndarray, cvec: np.ndarray, svec: np.ndarray,
            cos_work: np.ndarray) -> None:
@@ -374,24 +393,20 @@ def _update_table(
                     for c in range(nc):
                         tab[r + sh, c] = tab[r, c]
                 if sh <= _MAX_SHIFT and imeta[slot, 3] + sh <= _CHAIN:
-                    cvec[:] = sph[slot, 0]
-                    svec[:] = sph[slot, 1]
+                    _load_phasor(sph, slot, cvec, svec)
                     _rotate(cvec, svec, dc, dsn, sh, True)
                     imeta[slot, 3] += sh
                 else:
                     _exact_phasor(t, lo * ds, omega, k, phase, cvec, svec)
                     imeta[slot, 3] = 0
-                sph[slot, 0, :] = cvec
-                sph[slot, 1, :] = svec
+                _store_phasor(cvec, svec, sph, slot)
                 _recur(sh, dc, dsn, cvec, svec, cos_work)
                 _gemm(cos_work, sh, depth_amp_t, tab, 0, 0, nc, ramp)
             if hi > j0 + n - 1:
                 m = hi - (j0 + n - 1)
-                cvec[:] = eph[slot, 0]
-                svec[:] = eph[slot, 1]
+                _load_phasor(eph, slot, cvec, svec)
                 _recur(m, dc, dsn, cvec, svec, cos_work)
-                eph[slot, 0, :] = cvec
-                eph[slot, 1, :] = svec
+                _store_phasor(cvec, svec, eph, slot)
                 _gemm(cos_work, m, depth_amp_t, tab, j0 + n - lo, 0, nc, ramp)
             imeta[slot, 0] = lo
             imeta[slot, 1] = hi - lo + 1
@@ -399,8 +414,7 @@ def _update_table(
         if not fresh:
             m = _cols_needed(zmin - tmeta[slot, 1] - _EPS_Z, z_levels, lbin, inv_bin, n_lc)
             if m > nc:
-                cvec[:] = sph[slot, 0]
-                svec[:] = sph[slot, 1]
+                _load_phasor(sph, slot, cvec, svec)
                 _recur(imeta[slot, 1], dc, dsn, cvec, svec, cos_work)
                 _gemm(cos_work, imeta[slot, 1], depth_amp_t, tab, 0, nc, m, ramp)
                 imeta[slot, 2] = m
@@ -412,19 +426,16 @@ def _update_table(
     da = a - imeta[o, 0]
     if (half > 0.0 and to == to and abs(t - to - half) <= 1e-9 * half
             and abs(da) <= _MAX_SHIFT and imeta[o, 3] + 1 + abs(da) <= _CHAIN):
-        cvec[:] = sph[o, 0]
-        svec[:] = sph[o, 1]
+        _load_phasor(sph, o, cvec, svec)
         _rotate(cvec, svec, tstep[0], tstep[1], 1, False)
         _rotate(cvec, svec, dc, dsn, abs(da), da < 0)
         imeta[slot, 3] = imeta[o, 3] + 1 + abs(da)
     else:
         _exact_phasor(t, a * ds, omega, k, phase, cvec, svec)
         imeta[slot, 3] = 0
-    sph[slot, 0, :] = cvec
-    sph[slot, 1, :] = svec
+    _store_phasor(cvec, svec, sph, slot)
     _recur(n, dc, dsn, cvec, svec, cos_work)
-    eph[slot, 0, :] = cvec
-    eph[slot, 1, :] = svec
+    _store_phasor(cvec, svec, eph, slot)
     _gemm(cos_work, n, depth_amp_t, tab, 0, 0, 1, ramp)
     tmeta[slot, 0] = t
     imeta[slot, 0] = a
