@@ -19,6 +19,7 @@ import math
 
 import numba as nb
 import numpy as np
+from numba.core.options import DefaultOptions
 
 from .. import _jitcache  # noqa: F401  (numba's cache: stamped by every kernel source)
 from ..flooding.seam import flood_advance, flood_mass, flood_stage
@@ -187,8 +188,12 @@ def _qdd(y, dy, rot, cf, sf, ct, qdd) -> None:
 # tuples, and counting a reference to each as it is unpacked, sliced and passed on cost ~500
 # atomic increments and decrements per call (~6 % of a damaged run). Nothing below allocates
 # (numba refuses to compile an allocation without it) or returns an array (a test walks the
-# compiled call tree), so every array lives in the caller, :func:`~.kernel.simulate`.
-@nb.njit(cache=True, error_model="numpy", _nrt=False)
+# compiled call tree), so every array lives in the caller, :func:`~.kernel.simulate`. (A numba
+# without the option compiles the stage as before, with the counting, and the test says so.)
+_NO_REFCOUNT = {"_nrt": False} if hasattr(DefaultOptions, "_nrt") else {}
+
+
+@nb.njit(cache=True, error_model="numpy", **_NO_REFCOUNT)
 def _rhs(
     t, y, dy, par, verts_b, m0, inertia, omega, k, phase, depth_amp_t, z_levels,
     diff_re, diff_im, mem, flood, work, has_diff, qdd, reuse, advance, dprev,
