@@ -385,14 +385,14 @@ def _pressure_loop(zabs, xv, j0, exact, tab, n_rows, eta_max, z_levels, lbin, in
         else:
             l = _bracket(zc, z_levels, lbin, inv_bin)
             flev[v] = min(max((z_levels[np.uint64(l)] - zc) * inv_dz[np.uint64(l)], 0.0), 1.0)
-        loff[v] = roff[v] + 1 + l
+        loff[v] = 1 + l  # the head's column in the table's row
     # the head, the pressure and the bounds of the cut scan
     wet_hi = -1
     dry_lo = n
     for v in range(n):
         r0 = np.uint64(roff[v])
         r1 = r0 + np.uint64(n_lc)
-        c1 = np.uint64(loff[v]) - r0
+        c1 = np.uint64(loff[v])
         c2 = c1 + np.uint64(1)
         w = wrow[v]
         w1 = 1.0 - w
@@ -458,8 +458,10 @@ def _hull_cut(verts, faces, span, wf, wet_hi, dry_lo, zabs, xv, j0, tab, n_rows,
     vertex on the surface takes the general clip loop.
     """
     f0, f1, f2, f3, f4, f5 = out[0], out[1], out[2], out[3], out[4], out[5]
-    # the face constants through one flat view: a row view per cut face would cost a
-    # reference count increment and decrement each (~4 % of a damaged Ro-Ro step)
+    # the face constants through one flat view: where this is compiled with numba's reference
+    # counting (called from Python, :func:`hull_forces`), a row view per cut face would cost
+    # an increment and a decrement each (~4 % of a damaged Ro-Ro step when the time loop
+    # counted; its stages no longer do, :func:`~.motion._rhs`)
     wfl = wf.reshape(wf.size)
     f_lo = _first_at_least(span[2], dry_lo)
     f_hi = _first_at_least(span[3], wet_hi + 1)

@@ -186,7 +186,8 @@ def _qdd(y, dy, rot, cf, sf, ct, qdd) -> None:
 # Compiled without numba's reference counting (``_nrt=False``, numba's own option, inherited
 # by every function this one calls that is compiled for it): a stage takes ~90 arrays in nested
 # tuples, and counting a reference to each as it is unpacked, sliced and passed on cost ~500
-# atomic increments and decrements per call (~6 % of a damaged run). Nothing below allocates
+# atomic increments and decrements per call (~5 % of a damaged run in the counting alone,
+# 5–15 % of its time in all, measured). Nothing below allocates
 # (numba refuses to compile an allocation without it) or returns an array (a test walks the
 # compiled call tree), so every array lives in the caller, :func:`~.kernel.simulate`. (A numba
 # without the option compiles the stage as before, with the counting, and the test says so.)
