@@ -215,17 +215,16 @@ def head_field(act, cx, cy, bed, g0, amat, gn, gx, gy, bpot) -> None:
     w01 = 0.5 * (amat[0, 1] - amat[1, 0])
     w02 = 0.5 * (amat[0, 2] - amat[2, 0])
     w12 = 0.5 * (amat[1, 2] - amat[2, 1])
-    for k in range(act.shape[0]):
-        if act[k] == 0:
-            continue
+    for k in range(act.shape[0]):  # selections, not branches: the loop vectorises
+        wet = act[k] != 0
         x, y, z = cx[k], cy[k], bed[k]
-        gn[k] = max(-(g0z - (a20 * x + a21 * y + a22 * z)), g_low)
         phi = -(g0x * x + g0y * y + g0z * z) + 0.5 * (
             a00 * x * x + a11 * y * y + a22 * z * z
             + 2.0 * (s01 * x * y + s02 * x * z + s12 * y * z))
-        bpot[k] = phi * inv_g
-        gx[k] = -(w01 * y + w02 * z)
-        gy[k] = -(-w01 * x + w12 * z)
+        gn[k] = max(-(g0z - (a20 * x + a21 * y + a22 * z)), g_low) if wet else gn[k]
+        bpot[k] = phi * inv_g if wet else bpot[k]
+        gx[k] = -(w01 * y + w02 * z) if wet else gx[k]
+        gy[k] = -(-w01 * x + w12 * z) if wet else gy[k]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -267,17 +266,14 @@ def _primitives(act, h, hu, hv, bpot, work) -> None:
     """Work rows 0, 1, 8 ← u, v (0 in a cell thinner than H_DRY) and η = h + B; rows 2-4
     (the rates) ← 0."""
     u, v, dn, dmx, dmy, eta = work[0], work[1], work[2], work[3], work[4], work[8]
-    for k in range(act.shape[0]):
+    for k in range(act.shape[0]):  # selections, not branches: the loop vectorises
         dn[k] = 0.0
         dmx[k] = 0.0
         dmy[k] = 0.0
         hk = h[k]
-        if act[k] != 0 and hk > H_DRY:
-            u[k] = hu[k] / hk
-            v[k] = hv[k] / hk
-        else:
-            u[k] = 0.0
-            v[k] = 0.0
+        moving = (act[k] != 0) & (hk > H_DRY)
+        u[k] = hu[k] / hk if moving else 0.0
+        v[k] = hv[k] / hk if moving else 0.0
         eta[k] = hk + bpot[k]
 
 
@@ -349,18 +345,14 @@ def _hancock_rates(nx, ny, dx, dy, act, h, hu, hv, gn, gx, gy, bpot, omega_z, dt
 def _euler(act, h, hu, hv, dt, work) -> None:
     """(h, hu, hv) += dt · rates (work rows 2-4); a cell thinner than H_DRY stops."""
     dn, dmx, dmy = work[2], work[3], work[4]
-    for k in range(act.shape[0]):
-        if act[k] == 0:
-            continue
-        hn = h[k] + dt * dn[k]
-        if hn <= H_DRY:
-            h[k] = max(hn, 0.0)
-            hu[k] = 0.0
-            hv[k] = 0.0
-            continue
-        h[k] = hn
-        hu[k] += dt * dmx[k]
-        hv[k] += dt * dmy[k]
+    for k in range(act.shape[0]):  # selections, not branches: the loop vectorises
+        wet = act[k] != 0
+        hk = h[k]
+        hn = hk + dt * dn[k]
+        stop = hn <= H_DRY
+        h[k] = (max(hn, 0.0) if stop else hn) if wet else hk
+        hu[k] = (0.0 if stop else hu[k] + dt * dmx[k]) if wet else hu[k]
+        hv[k] = (0.0 if stop else hv[k] + dt * dmy[k]) if wet else hv[k]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -371,17 +363,15 @@ def _friction(act, h, hu, hv, gn, manning, dt, cbrt_h) -> None:
     m2 = manning * manning
     if m2 <= 0.0:
         return
-    for k in range(act.shape[0]):
+    for k in range(act.shape[0]):  # selections, not branches: the loop vectorises
         hk = h[k]
-        if act[k] == 0 or hk <= H_DRY:
-            continue
         qx, qy = hu[k], hv[k]
         q2 = qx * qx + qy * qy
-        if q2 == 0.0:
-            continue
+        # (where a cell is skipped, f is computed but not used: no water, or no momentum)
+        on = (act[k] != 0) & (hk > H_DRY) & (q2 != 0.0)
         f = 1.0 / (1.0 + dt * gn[k] * m2 * math.sqrt(q2) / (hk * hk * max(cbrt_h[k], 1e-2)))
-        hu[k] = qx * f
-        hv[k] = qy * f
+        hu[k] = qx * f if on else qx
+        hv[k] = qy * f if on else qy
 
 
 @nb.njit(cache=True, error_model="numpy")

@@ -67,8 +67,10 @@ volume (m³, μ applied). Body axes from G, SI."""
 def layer_sums(k0, n, act, geo, u, rho, mu_a, out) -> None:
     """The sums of :data:`N_SUM` of one room's layer (cells k0 … k0 + n − 1; geo (3, N) the
     cells' x, y, floor z from G; u (3, N) h, hu, hv; ρ kg/m³; mu_a = μ A m²) into out."""
-    for i in range(N_SUM):
-        out[i] = 0.0
+    # the sums in locals, not in ``out``: numba cannot tell ``out`` from the inputs, so each
+    # += on it would be a load and a store per cell (the same sums in the same order)
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = s8 = s9 = s10 = s11 = 0.0
+    s13 = s14 = s15 = s16 = s17 = s18 = s19 = s20 = s21 = s22 = s23 = 0.0
     rma = rho * mu_a
     for k in range(k0, k0 + n):
         h = u[0, k]
@@ -77,29 +79,34 @@ def layer_sums(k0, n, act, geo, u, rho, mu_a, out) -> None:
         m = rma * h
         x, y, z = geo[0, k], geo[1, k], geo[2, k] + 0.5 * h
         px, py = rma * u[1, k], rma * u[2, k]
-        out[0] += m
-        out[1] += m * x
-        out[2] += m * y
-        out[3] += m * z
-        out[4] += m * x * x
-        out[5] += m * y * y
-        out[6] += m * (z * z + h * h / 12.0)
-        out[7] += m * x * y
-        out[8] += m * x * z
-        out[9] += m * y * z
-        out[10] += px
-        out[11] += py
-        out[13] += -z * py
-        out[14] += z * px
-        out[15] += x * py - y * px
-        out[16] += x * px + y * py
-        out[17] += px * x
-        out[18] += px * y
-        out[19] += px * z
-        out[20] += py * x
-        out[21] += py * y
-        out[22] += py * z
-        out[23] += mu_a * h
+        s0 += m
+        s1 += m * x
+        s2 += m * y
+        s3 += m * z
+        s4 += m * x * x
+        s5 += m * y * y
+        s6 += m * (z * z + h * h / 12.0)
+        s7 += m * x * y
+        s8 += m * x * z
+        s9 += m * y * z
+        s10 += px
+        s11 += py
+        s13 += -z * py
+        s14 += z * px
+        s15 += x * py - y * px
+        s16 += x * px + y * py
+        s17 += px * x
+        s18 += px * y
+        s19 += px * z
+        s20 += py * x
+        s21 += py * y
+        s22 += py * z
+        s23 += mu_a * h
+    out[0], out[1], out[2], out[3], out[4], out[5] = s0, s1, s2, s3, s4, s5
+    out[6], out[7], out[8], out[9], out[10], out[11] = s6, s7, s8, s9, s10, s11
+    out[12] = 0.0  # (no vertical momentum: the layer flows in the floor's plane)
+    out[13], out[14], out[15], out[16], out[17] = s13, s14, s15, s16, s17
+    out[18], out[19], out[20], out[21], out[22], out[23] = s18, s19, s20, s21, s22, s23
 
 
 @nb.njit(cache=True, error_model="numpy")
