@@ -6,9 +6,14 @@ with status 2, without a traceback and without writing anything.
 
 from __future__ import annotations
 
+import contextlib
+import functools
+import gc
 import json
 import math
 import sys
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import click
 
@@ -23,24 +28,66 @@ def _fail(lines: list[str]) -> None:
     sys.exit(EXIT_INPUT)
 
 
+_HELD = [0, True]  # depth of _collector_held, and whether the collector ran before it
+
+
+@contextlib.contextmanager
+def _collector_held() -> Iterator[None]:
+    """Hold the cyclic garbage collector off while a command starts, then freeze what the
+    start-up built.
+
+    The start-up (numpy, numba and its type registries, scipy, the case schema's validators,
+    the kernels from numba's cache: ~10⁶ objects, next to none of them garbage) ran ~300
+    collections that traversed them again and again: 150–200 ms of a ~1-s ``shipstab
+    simulate`` on the 2-core CI machine (timed with ``gc.callbacks``, 2026-12-22). On leaving
+    the outermost hold, what was built goes to the permanent generation (``gc.freeze``), so
+    that the rest of the command's collections traverse only what it makes, and the collector
+    is enabled again if it was. Re-entrant; the time loop itself allocates no Python objects.
+    """
+    if _HELD[0] == 0:
+        _HELD[1] = gc.isenabled()
+        gc.disable()
+    _HELD[0] += 1
+    try:
+        yield
+    finally:
+        _HELD[0] -= 1
+        if _HELD[0] == 0:
+            gc.freeze()
+            if _HELD[1]:
+                gc.enable()
+
+
+def _held(command: Callable[..., None]) -> Callable[..., None]:
+    """Run a one-shot command (one case, one run or table) under :func:`_collector_held`,
+    its imports included. Not the sweeps: their parent process lives on for hours."""
+    @functools.wraps(command)
+    def run(*args: Any, **kwargs: Any) -> None:
+        with _collector_held():
+            command(*args, **kwargs)
+    return run
+
+
 def _load(case_path: str, variant: str | None = None):
     """Load and build a case -- or its variant ``variant`` -- (through the API, so that the
     ship is built once); on bad input print every problem and exit 2."""
-    from .api import _ship, case_warnings, load_case
-    from .case import CaseError
+    with _collector_held():
+        from .api import _ship, case_warnings, load_case
+        from .case import CaseError
 
-    try:
-        case = load_case(case_path)
-    except CaseError as exc:
-        _fail([str(i) for i in exc.issues])
-    if variant is not None:
         try:
-            case = case.variant(variant)
-        except KeyError as exc:
-            _fail([f"{case_path}: --variant: {exc.args[0]}"])
-    for w in case_warnings(case):
-        click.echo(f"warning: {w}", err=True)
-    return case, _ship(case)
+            case = load_case(case_path)
+        except CaseError as exc:
+            _fail([str(i) for i in exc.issues])
+        if variant is not None:
+            try:
+                case = case.variant(variant)
+            except KeyError as exc:
+                _fail([f"{case_path}: --variant: {exc.args[0]}"])
+        for w in case_warnings(case):
+            click.echo(f"warning: {w}", err=True)
+        ship = _ship(case)
+    return case, ship
 
 
 def _parse_heels(text: str) -> list[float]:
@@ -93,6 +140,7 @@ def _freeze_at_exit() -> None:
 @click.argument("case_file", metavar="CASE")
 @click.option("--preset", default=None, metavar="res14|quick|demo|FILE",
               help="Also merge this sweep preset and print the matrix the sweep would run.")
+@_held
 def validate(case_file: str, preset: str | None) -> None:
     """Check a case file and print a short summary (or every error, exit status 2)."""
     case, ship = _load(case_file)
@@ -186,6 +234,7 @@ def _echo_variants(case) -> None:
               help="Also write the intact and damaged GZ curves (0-90 deg) to this PNG.")
 @click.option("--variant", default=None, metavar="NAME",
               help="One of the case's variants (default: the case itself).")
+@_held
 def hydrostatics(case_file: str, kg: float | None, damaged: bool, heel_text: str,
                  as_json: bool, plot_path: str | None, variant: str | None) -> None:
     """Equilibrium, GM and GZ curve of the intact or damaged ship; with KG above the
@@ -237,6 +286,7 @@ def hydrostatics(case_file: str, kg: float | None, damaged: bool, heel_text: str
               default="randomised", show_default=True, help="Placement of the frequencies.")
 @click.option("-o", "--output", "output", required=True, metavar="FILE",
               help="Parquet file to write (columns t_s, eta_m).")
+@_held
 def seaway(case_file: str, hs: float, tp: float | None, seed: int, duration: float | None,
            dt: float, method: str, output: str) -> None:
     """Write one realisation's wave elevation at the ship's origin and check its moments."""
@@ -339,6 +389,7 @@ def seaway(case_file: str, hs: float, tp: float | None, seed: int, duration: flo
 @click.option("--no-cache", is_flag=True, help="Recompute the hydrodynamic database.")
 @click.option("--variant", default=None, metavar="NAME",
               help="One of the case's variants (default: the case itself).")
+@_held
 def simulate(case_file: str, kg: float, hs: float | None, tp: float | None, seed: int,
              regular_height: float | None, period: float | None, initial_heel: float,
              duration: float | None, captive: bool, timeseries: str | None,

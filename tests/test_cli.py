@@ -315,3 +315,29 @@ def test_simulate_bad_wave_options(tmp_path, args):
     r = run("simulate", _sim_case(tmp_path), "--kg", "3", *args)
     assert r.exit_code == 2
     assert "regular" in r.output
+
+
+def test_commands_give_the_garbage_collector_back(tmp_path):
+    """The one-shot commands hold the cyclic collector off while they start (cli._held):
+    afterwards it is enabled again if it was, and left off if the caller had it off -- after a
+    run, after bad input (exit 2) and when called within another hold."""
+    import gc
+
+    p = _sim_case(tmp_path)
+    assert gc.isenabled()
+    r = run("simulate", p, "--kg", "3", "--duration", "1", "--json")
+    assert r.exit_code == 0, r.output
+    assert gc.isenabled()
+    r = run("simulate", p, "--kg", "3", "--regular-height", "1")
+    assert r.exit_code == 2
+    assert gc.isenabled()
+    r = run("hydrostatics", p, "--kg", "3", "--json")
+    assert r.exit_code == 0, r.output
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        r = run("simulate", p, "--kg", "3", "--duration", "1", "--json")
+        assert r.exit_code == 0, r.output
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
