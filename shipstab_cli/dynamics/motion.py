@@ -89,6 +89,9 @@ def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
     base = 12 + mem[0].shape[0] - 1
     # diffraction: F = ramp Σ Re(X_c e^{iθ_c}), θ_c = k_c s_G − ω_c t + φ_c (a_c folded in X);
     # ``reuse`` (t and s_G those of the last call): its cos and sin, kept in phs (2, n_c)
+    # (summed in locals: numba cannot tell fh from the other arrays, so += on fh would be a
+    # load and a store per term; the same sums in the same order)
+    h0, h1, h2, h3, h4, h5 = fh[0], fh[1], fh[2], fh[3], fh[4], fh[5]
     for c in range(omega.shape[0] if has_diff else 0):
         if reuse:
             cc, sc = phs[0, c], phs[1, c]
@@ -97,8 +100,13 @@ def _motion(t, y, dy, par, m0, inertia, omega, k, phase, diff_re, diff_im, mem,
             cc, sc = math.cos(th), math.sin(th)
             phs[0, c] = cc
             phs[1, c] = sc
-        for d in range(6):
-            fh[d] += ramp * (diff_re[c, d] * cc - diff_im[c, d] * sc)
+        h0 += ramp * (diff_re[c, 0] * cc - diff_im[c, 0] * sc)
+        h1 += ramp * (diff_re[c, 1] * cc - diff_im[c, 1] * sc)
+        h2 += ramp * (diff_re[c, 2] * cc - diff_im[c, 2] * sc)
+        h3 += ramp * (diff_re[c, 3] * cc - diff_im[c, 3] * sc)
+        h4 += ramp * (diff_re[c, 4] * cc - diff_im[c, 4] * sc)
+        h5 += ramp * (diff_re[c, 5] * cc - diff_im[c, 5] * sc)
+    fh[0], fh[1], fh[2], fh[3], fh[4], fh[5] = h0, h1, h2, h3, h4, h5
     # earth-axis velocities for the heading-line springs
     u, v, w = y[6], y[7], y[8]
     xd = rot[0, 0] * u + rot[0, 1] * v + rot[0, 2] * w
