@@ -13,10 +13,13 @@ first solve is timed separately by ``bench/bench_res14.py --fresh``):
   water on the vehicle deck (~1500 t aboard at the end; until 2026-12-21 the bench ran Hs 2.5 m,
   which capsizes at 896 s, so its factor covered half a run);
 
-plus the start-up of ``shipstab simulate`` (cache present): the wall time of a 0.1 s run from
-the shell, less that run's own integration — so the command to its first step and its exit —
-in calm water and in the Ro-Ro's Hs 2.0 m sea (the irregular run also sets up the spectrum and
-its components); the best of five, as the VM's speed swings between minutes.
+plus the start-up of ``shipstab simulate`` (cache present), in calm water and in the Ro-Ro's
+Hs 2.0 m sea (the irregular run also sets up the spectrum and its components), the best of
+five, as the VM's speed swings between minutes: the whole wall time of a 0.1-s run from the
+shell — the command to its first step, that step and the exit —, and (until 2026-12-22 the
+only figure) that time less the run's own ``wall_s``. The second leaves out the time loop's
+first call, which loads the kernel from numba's cache (~0.1 s) before the first step; the
+first counts it, so it is the one that bounds "the command to the first step".
 
 Each run is repeated ``--repeat`` times (same realisation) and the best wall time counts; the
 process's CPU time is printed too (what one dedicated core would take on a shared machine).
@@ -73,24 +76,27 @@ def time_run(case_file: str, kg: float, hs: float, damaged: bool, duration: floa
             "time_step": float(case.simulation.time_step)}
 
 
-def startup(case_file: str, kg: float, repeat: int, hs: float | None = None) -> float:
-    """Wall time (s) of ``shipstab simulate CASE --kg KG [--hs HS] --duration 0.1 --json`` less
-    its run: the best of ``repeat``."""
+def startup(case_file: str, kg: float, repeat: int,
+            hs: float | None = None) -> tuple[float, float]:
+    """Wall time (s) of ``shipstab simulate CASE --kg KG [--hs HS] --duration 0.1 --json``,
+    whole and less its run's ``wall_s`` (which holds the kernel's load from numba's cache):
+    the best of ``repeat`` of each."""
     exe = Path(sys.executable).with_name("shipstab")
     sea = [] if hs is None else ["--hs", str(hs)]
     # the package's bytecode up to date, as `make bench` leaves it (the Makefile's PYC target:
     # with PYTHONDONTWRITEBYTECODE set, an edited module is compiled again at every start)
     subprocess.run([sys.executable, "-m", "compileall", "-q", str(ROOT / "shipstab_cli")],
                    check=True)
-    best = float("inf")
+    whole = less_run = float("inf")
     for _ in range(max(1, repeat)):
         t0 = time.perf_counter()
         out = subprocess.run([str(exe), "simulate", str(ROOT / case_file), "--kg", str(kg),
                               *sea, "--duration", "0.1", "--json"], capture_output=True,
                              text=True, check=True)
         wall = time.perf_counter() - t0
-        best = min(best, wall - json.loads(out.stdout)["wall_s"])
-    return best
+        whole = min(whole, wall)
+        less_run = min(less_run, wall - json.loads(out.stdout)["wall_s"])
+    return whole, less_run
 
 
 def main() -> None:
@@ -111,8 +117,9 @@ def main() -> None:
               f"{', '.join(f'{w:.2f}' for w in r['walls'])} s)")
     calm = startup("cases/roro_ntua.yaml", 6.914, 5)
     sea = startup("cases/roro_ntua.yaml", 6.914, 5, hs=2.0)
-    print(f"  shipstab simulate start-up and exit (cache present; best of 5): calm water "
-          f"{calm:.2f} s, Hs 2.0 m {sea:.2f} s")
+    print(f"  shipstab simulate of 0.1 s, the command to its exit (cache present; best of 5): "
+          f"calm water {calm[0]:.2f} s, Hs 2.0 m {sea[0]:.2f} s; less the run's wall_s (the "
+          f"kernel's load from the cache): {calm[1]:.2f} s, {sea[1]:.2f} s")
 
 
 if __name__ == "__main__":
