@@ -63,37 +63,34 @@ FIG_CRIT = ROOT / "docs" / "figures" / "hsva_ship_a_hs_crit.png"
 #: at them; the numbers in the table and the trend lines above it are computed.
 NOTES: list[str] = [
     "",
-    "Reading of the programme run of 2026-12-20 (shallow-water decks, Ikeda with the hull's own "
-    "section, heading lines at 0.7 of critical; one sweep of 1080 runs, 1 h 10 min on 2 cores "
-    "with other jobs beside it for half of it, 110 min of CPU). Limits at the seed's Hs 4 m, "
-    "Tp 8 s:",
+    "Reading of the programme run of 2026-12-22 (the model of 2026-12-20's run; since then only "
+    "round-off-level changes of the kernel — the deck friction's own cube root, the hull "
+    "pressure's summation in passes, radiation fits of up to 20 states per pair, which changes "
+    "no HSVA fit — and A-T6.4's KG grid moved to 7.75-9.0 m; one sweep of 1080 runs, 20 min on "
+    "2 cores, 38 min of CPU against 127 min on 2026-12-20). Limits at the seed's Hs 4 m, Tp 8 s:",
     "",
-    "- **Version A, draft trend: seen from 5.9 to 6.2 m, and to 6.4 m in a supplementary "
-    "sweep.** Limiting "
-    "intact GM 6.24 [6.09, 6.37] m at 5.9 m and 6.68 [6.65, 6.86] m at 6.2 m (intervals "
-    "apart). At 6.4 m all 180 runs survive, at every Hs, down to the grid's top KG 7.50 m (GM "
-    "7.58 m): the limit lies below GM 7.58 m but the grid (placed for the quasi-static deck, "
-    "where 6.4 m capsized 2-8 in 10 at every KG without a trend) does not reach it. A "
-    "supplementary sweep of A-T6.4 alone over KG 7.75-9.00 m (same seas, preset and model; "
-    "`validation/out/hsva_ship_a/t64_grid_up/`, 180 runs, 88 capsizes, 7 min on 2 cores) finds "
-    "it: logistic KG 8.06 [7.89, 8.20] m at Hs 4 m, intact GM 7.02 [6.88, 7.19] m — above 6.2 "
-    "m's 6.68 [6.65, 6.86] m with the intervals apart, so **the draft trend is seen over all "
-    "three drafts** (MSC.141: last pass KG 7.75 m, GM 7.33 m; Hs 5 m: 7.82 m). The case keeps "
-    "its grid until the next full run (changing it changes the programme's case hash); move "
-    "A-T6.4 to KG 7.75-9.0 m then. Before this run (issue 15's shallow-water "
-    "sweeps, heading lines at 0.2 and Ikeda with Cm 0.98): 6.21 m and 6.68 m; quasi-static "
-    "5.83 m and 6.70 m. The MSC.141 reading at 6.2 m now has a pass: KG 8.50 m (GM 6.93 m) "
-    "passes at Hs 4 m, 8.75 m fails.",
-    "- **Deck bulkheads (Version E): seen, and resolved, at 5.9 and 6.2 m.** Limiting GM 4.94 "
-    "[4.74, 5.15] / 4.99 [4.86, 5.13] / 4.76 [4.21, 5.27] m at 5.9 / 6.2 / 6.4 m against "
-    "Version A's 6.24 / 6.68 / < 7.58 m (−1.3 and −1.7 m; at 6.4 m A is not resolved). "
-    "With the deck "
-    "split the draft no longer matters (the three overlap): the middle deck space alone takes "
-    "water, and the capsizes are fast (median 268-347 s against 632-817 s for A). Issue 15's "
-    "Version E at 6.2 m: 5.01 m; quasi-static 4.93 m.",
+    "- **Against 2026-12-20's run: the same within sampling.** Of the 90 cells both runs have "
+    "(A-T6.4's grid moved), 85 give the same capsize count and 5 differ by one run in 10 "
+    "(two-sided Fisher exact p = 1.00 each); 362 capsizes in those 900 runs against 363. The "
+    "limits: A-T5.9 6.24 → 6.21 m, A-T6.2 6.68 → 6.68 m, E-T5.9 4.94 → 4.94 m, E-T6.2 4.99 → "
+    "4.99 m, E-T6.4 4.76 → 4.83 m of intact GM. A-T6.4 on its new grid gives exactly the "
+    "supplementary sweep of 2026-12-21 over the same KGs (same seas): 88 capsizes in 180 runs, "
+    "KG 8.06 [7.89, 8.20] m.",
+    "- **Version A, draft trend: seen over all three drafts, in the programme itself.** "
+    "Limiting intact GM 6.21 [6.05, 6.35] m at 5.9 m, 6.68 [6.65, 6.86] m at 6.2 m and "
+    "7.02 [6.88, 7.19] m at 6.4 m, each pair's intervals apart (MSC.141 reading: last pass GM "
+    "6.79 / 6.93 / 7.33 m). Issue 15's shallow-water sweeps (heading lines at 0.2, Ikeda with "
+    "Cm 0.98): 6.21 m and 6.68 m at 5.9 and 6.2 m; quasi-static 5.83 m and 6.70 m.",
+    "- **Deck bulkheads (Version E): seen, and resolved, at all three drafts.** Limiting GM "
+    "4.94 [4.74, 5.15] / 4.99 [4.86, 5.13] / 4.83 [4.28, 5.38] m at 5.9 / 6.2 / 6.4 m against "
+    "Version A's 6.21 / 6.68 / 7.02 m (−1.3, −1.7 and −2.2 m). With the deck split the draft no "
+    "longer matters (the three overlap): the middle deck space alone takes water, and the "
+    "capsizes are fast (median 269-357 s against 429-817 s for A). Issue 15's Version E at "
+    "6.2 m: 5.01 m; quasi-static 4.93 m.",
     "- **Hs: the limits fall with the sea as they should** (logistic KG limit at Hs 3 / 4 / 5 m): "
-    "A-T5.9 ≥ 10.25 (all survive) / 9.81 / 9.38 m, A-T6.2 ≥ 8.75 / 8.75 / 8.50 m, E-T5.9 11.60 / "
-    "11.10 / 10.75 m, E-T6.2 10.93 / 10.45 / 10.21 m, E-T6.4 11.09 / 10.32 / 9.94 m.",
+    "A-T5.9 ≥ 10.25 (all survive) / 9.83 / 9.37 m, A-T6.2 ≥ 8.75 / 8.75 / 8.50 m, A-T6.4 ≥ 9.00 "
+    "/ 8.06 / 7.85 m, E-T5.9 11.60 / 11.10 / 10.80 m, E-T6.2 10.93 / 10.45 / 10.21 m, E-T6.4 "
+    "11.09 / 10.25 / 9.94 m.",
     "- **Level: still far above any real ferry.** Intact GMs of 5-7 m are not a loading a ship "
     "can have; the seed's conclusion 2 ('unreasonably large metacentric height is required for "
     "the ship in its original state') points the same way but its values are lost. The deck "
@@ -102,19 +99,19 @@ NOTES: list[str] = [
     "the assumed hull and bilge keels, the 30-min criterion at Hs 4 m on a 144-m ship.",
     "- **s_dyn against the static s** (table above): where the ship is far from its limit both "
     "are ≈ 1 (F(4 m) = 0.990: any Hs_crit ≥ 4 m gives s_dyn ≥ 0.99). Near and past the limit "
-    "they part both ways. Version A's limits lie at Hs_crit ≈ 4-5 m, where s_dyn is 0.990-0.997 "
-    "and the static s 0.99-1.00: they agree. Version E at 5.9 and 6.2 m at its highest KGs "
-    "keeps a static s of 0.87-0.94 where the time domain gives Hs_crit ≤ 2.6 m (E-T6.2 KG 11.25 m: "
-    "s_dyn 0 [0, 0.965] against static 0.868; E-T5.9 KG 12.0 m: 0.64 [0, 0.96] against 0.925) "
-    "— the static curve credits the deck spaces it keeps dry —, while at 6.4 m (Version E, "
-    "KG 10.5-11.5 m) the static s (0.90 / 0.74 / 0.62) is below s_dyn (0.985 / 0.975 / 0.898), "
-    "the small residual freeboard penalised more than the motions bear out. The s_dyn "
-    "intervals past the limit are wide (a KG that capsizes at Hs 3 m has Hs_crit below the "
-    "grid): an Hs grid down to 1-2 m would narrow them.",
+    "they part both ways. Version E at 5.9 and 6.2 m at its highest KGs keeps a static s of "
+    "0.87-0.94 where the time domain gives Hs_crit ≤ 2.6 m (E-T6.2 KG 11.25 m: s_dyn 0 [0, "
+    "0.965] against static 0.868; E-T5.9 KG 12.0 m: 0.64 [0, 0.96] against 0.925) — the static "
+    "curve credits the deck spaces it keeps dry —, while at 6.4 m, in both versions, the static "
+    "s is below s_dyn: Version E at KG 10.5-11.5 m 0.90 / 0.74 / 0.62 against 0.984 / 0.973 / "
+    "0.898, Version A at KG 8.5-9.0 m 0.97 / 0.95 / 0.92 against 0.986-0.990 — the small "
+    "residual freeboard penalised more than the motions bear out. The s_dyn intervals past the "
+    "limit are wide (a KG that capsizes at Hs 3 m has Hs_crit below the grid): an Hs grid down "
+    "to 1-2 m would narrow them. E-T5.9 at KG 12.5 m capsized 10 / 10 / 9 of 10 at Hs 3 / 4 / "
+    "5 m (2026-12-20: 30 of 30), so its Hs fit finds no trend.",
     "",
-    "Not run (budget): Tp 12 s, damage D11+12, Version F, 50-min runs, A-T6.4's grid above "
-    "KG 7.5 m. Every variant uses the same model, preset and sea realisations; no input was "
-    "tuned to a result.",
+    "Not run (budget): Tp 12 s, damage D11+12, Version F, 50-min runs. Every variant uses the "
+    "same model, preset and sea realisations; no input was tuned to a result.",
 ]
 SHIPSTAB = ROOT / ".venv" / "bin" / "shipstab"
 

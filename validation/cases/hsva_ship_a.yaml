@@ -8,9 +8,9 @@
 # (tests/test_case_variants.py checks it); E-T5.9 and E-T6.4 are new: their KG grids were a
 # wide first guess around E-T6.2's, and the first programme run (2026-12-20, Hs 3/4/5 m)
 # found each limit inside its grid. A-T6.4's grid was placed for the quasi-static deck: with
-# the shallow-water deck all its 180 runs survive, so its limit lies above KG 7.5 m; a
+# the shallow-water deck all its 180 runs survived, so its limit lay above KG 7.5 m; a
 # supplementary sweep over KG 7.75-9.0 m found it at 8.06 m (Hs 4 m; docs/validation.md,
-# HSVA section): move A-T6.4's grid there at the next full run.
+# HSVA section), and since the full run of 2026-12-22 that is A-T6.4's grid.
 #   shipstab sweep validation/cases/hsva_ship_a.yaml --preset validation/cases/hsva_res14.yaml
 schema_version: 1
 name: hsva-ship-a
@@ -71,7 +71,7 @@ variants:
     loading: {draft: 5.9, kg: [9.0, 9.25, 9.5, 9.75, 10.0, 10.25]}
   - name: A-T6.2
   - name: A-T6.4
-    loading: {draft: 6.4, kg: [6.25, 6.5, 6.75, 7.0, 7.25, 7.5]}
+    loading: {draft: 6.4, kg: [7.75, 8.0, 8.25, 8.5, 8.75, 9.0]}
   - name: E-T5.9
     loading: {draft: 5.9, kg: [10.0, 10.5, 11.0, 11.5, 12.0, 12.5]}
     compartments: &version_e

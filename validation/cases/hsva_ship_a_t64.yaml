@@ -60,7 +60,8 @@ hull:
 loading:
   draft: 6.4                     # m, intact, even keel
   trim: 0.0
-  kg: [6.25, 6.5, 6.75, 7.0, 7.25, 7.5]
+  kg: [7.75, 8.0, 8.25, 8.5, 8.75, 9.0]   # 2026-12-22 (was 6.25-7.5 m, placed for the
+  # quasi-static deck; with the shallow-water deck all 180 runs there survived)
   radii_of_gyration: {roll: 10.7, pitch: 36.0, yaw: 36.0}
 compartments:
   - name: room_9
