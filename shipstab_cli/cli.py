@@ -71,23 +71,21 @@ def _held(command: Callable[..., None]) -> Callable[..., None]:
 def _load(case_path: str, variant: str | None = None):
     """Load and build a case -- or its variant ``variant`` -- (through the API, so that the
     ship is built once); on bad input print every problem and exit 2."""
-    with _collector_held():
-        from .api import _ship, case_warnings, load_case
-        from .case import CaseError
+    from .api import _ship, case_warnings, load_case
+    from .case import CaseError
 
+    try:
+        case = load_case(case_path)
+    except CaseError as exc:
+        _fail([str(i) for i in exc.issues])
+    if variant is not None:
         try:
-            case = load_case(case_path)
-        except CaseError as exc:
-            _fail([str(i) for i in exc.issues])
-        if variant is not None:
-            try:
-                case = case.variant(variant)
-            except KeyError as exc:
-                _fail([f"{case_path}: --variant: {exc.args[0]}"])
-        for w in case_warnings(case):
-            click.echo(f"warning: {w}", err=True)
-        ship = _ship(case)
-    return case, ship
+            case = case.variant(variant)
+        except KeyError as exc:
+            _fail([f"{case_path}: --variant: {exc.args[0]}"])
+    for w in case_warnings(case):
+        click.echo(f"warning: {w}", err=True)
+    return case, _ship(case)
 
 
 def _parse_heels(text: str) -> list[float]:
