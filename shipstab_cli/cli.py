@@ -43,6 +43,9 @@ def _collector_held() -> Iterator[None]:
     the outermost hold, what was built goes to the permanent generation (``gc.freeze``), so
     that the rest of the command's collections traverse only what it makes, and the collector
     is enabled again if it was. Re-entrant; the time loop itself allocates no Python objects.
+    Called in-process (``CliRunner``, a notebook calling :func:`main`), the freeze also keeps
+    whatever cyclic garbage the caller held at that moment: harmless for a command's process,
+    a little memory for a long-lived caller.
     """
     if _HELD[0] == 0:
         _HELD[1] = gc.isenabled()
