@@ -318,9 +318,9 @@ def test_simulate_bad_wave_options(tmp_path, args):
 
 
 def test_commands_give_the_garbage_collector_back(tmp_path):
-    """The one-shot commands hold the cyclic collector off while they start (cli._held):
-    afterwards it is enabled again if it was, and left off if the caller had it off -- after a
-    run, after bad input (exit 2) and when called within another hold."""
+    """The one-shot commands run with the cyclic collector held off (cli._held): afterwards
+    it is enabled again if it was -- after a run, after bad input (exit 2), after another
+    command -- and left off if the caller had it off."""
     import gc
 
     p = _sim_case(tmp_path)
